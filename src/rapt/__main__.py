@@ -1,0 +1,3 @@
+from rapt.cli import entry
+
+entry()

@@ -1,0 +1,111 @@
+"""The command line: `rapt check FILE`, `rapt solve FILE [--format text|json]`.
+
+Exit status: 0 clean/solved, 1 errors in the input, 2 usage or internal failure.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Sequence, TextIO
+
+from rapt.diagnostics import render_all
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that raises instead of exiting, so main() owns the exit status."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise _UsageError(message)
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _arg_parser() -> _Parser:
+    p = _Parser(prog="rapt", description="RAPT: object-level assembly programs to body positions")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    c = sub.add_parser("check", help="report diagnostics only")
+    c.add_argument("file")
+    s = sub.add_parser("solve", help="positions of every body in every situation")
+    s.add_argument("file")
+    s.add_argument("--format", choices=("text", "json"), default="text")
+    s.add_argument("--explain", nargs="?", const="*", default=None, metavar="BODY",
+                   help="print how each position (or BODY's) was derived")
+    s.add_argument("--max-cycle", type=int, default=4, help="longest cycle the reducer chains (default 4)")
+    s.add_argument("--branch", type=int, default=None, help="pick another discrete solution branch")
+    s.add_argument("--no-numeric", action="store_true", help="symbolic reduction only; report the residue")
+    return p
+
+
+def _read(path: str) -> str:
+    if path == "-":
+        return sys.stdin.read()
+    with open(path, encoding="utf-8", errors="replace") as fh:
+        return fh.read()
+
+
+def main(argv: Sequence[str] | None = None, *, stdout: TextIO | None = None, stderr: TextIO | None = None) -> int:
+    out = stdout if stdout is not None else sys.stdout
+    err = stderr if stderr is not None else sys.stderr
+    try:
+        args = _arg_parser().parse_args(list(argv) if argv is not None else None)
+    except _UsageError as exc:
+        err.write(f"rapt: error: {exc}\n")
+        return 2
+    if args.command is None:
+        err.write("rapt: error: a command is required (check or solve); see rapt --help\n")
+        return 2
+    try:
+        source = _read(args.file)
+    except OSError as exc:
+        err.write(f"rapt: error: cannot read {args.file}: {exc.strerror or exc}\n")
+        return 2
+    try:
+        if args.command == "check":
+            return _check(args, source, out, err)
+        return _solve(args, source, out, err)
+    except Exception as exc:  # noqa: BLE001 - the one place that turns bugs into exit 2
+        err.write(f"rapt: internal error: {type(exc).__name__}: {exc}\n")
+        return 2
+
+
+def _check(args: argparse.Namespace, source: str, out: TextIO, err: TextIO) -> int:
+    from rapt.pipeline import check_source
+
+    checked = check_source(source, args.file)
+    if len(checked.diagnostics):
+        err.write(render_all(checked.diagnostics) + "\n")
+    if checked.diagnostics.has_errors:
+        n = len(checked.diagnostics.errors)
+        err.write(f"{args.file}: {n} error{'s' if n != 1 else ''}\n")
+        return 1
+    m = checked.model
+    assert m is not None
+    nfeat = sum(len(b.features) for b in m.bodies.values())
+    out.write(
+        f"{args.file}: ok: {len(m.bodies)} bodies, {nfeat} features, {len(m.relations)} relations, "
+        f"{len(m.actions)} actions, {len(m.situations)} situations\n"
+    )
+    return 0
+
+
+def _solve(args: argparse.Namespace, source: str, out: TextIO, err: TextIO) -> int:
+    from rapt.export import render_solution
+    from rapt.pipeline import SolveOptions, solve_source
+
+    options = SolveOptions(max_cycle=args.max_cycle, numeric=not args.no_numeric, branch=args.branch)
+    solved = solve_source(source, args.file, options)
+    diags = solved.diagnostics
+    text = render_solution(solved, args.format, explain=args.explain)
+    if args.format == "json":
+        out.write(text + "\n")
+    else:
+        if len(diags):
+            err.write(render_all(diags) + "\n")
+        out.write(text)
+    return 1 if diags.has_errors else 0
+
+
+def entry() -> None:
+    sys.exit(main())

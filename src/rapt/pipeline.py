@@ -1,0 +1,84 @@
+"""The one place that knows the order of the stages.
+
+    source -> syntax -> model -> network -> reduction -> placement/numeric -> result
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+from rapt.diagnostics import Diagnostics
+from rapt.model import Model
+from rapt.model.build import build_model
+from rapt.syntax import parse
+from rapt.syntax.ast import Program
+
+if TYPE_CHECKING:
+    from rapt.solve.result import Solution
+
+
+@dataclass
+class SolveOptions:
+    max_cycle: int = 4
+    numeric: bool = True
+    branch: int | None = None
+
+
+@dataclass
+class Checked:
+    diagnostics: Diagnostics
+    program: Program | None
+    model: Model | None
+    timing: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class Solved:
+    diagnostics: Diagnostics
+    model: Model | None
+    solution: "Solution | None"
+    timing: dict[str, float] = field(default_factory=dict)
+
+
+def check_source(source: str, filename: str = "<input>") -> Checked:
+    """Parse and check a program; never raises on bad input."""
+    t0 = time.perf_counter()
+    diags = Diagnostics(source=source, filename=filename)
+    program = parse(source, diags)
+    t1 = time.perf_counter()
+    model = None
+    if program is not None and not diags.has_errors:
+        model = build_model(program, diags)
+        if diags.has_errors:
+            model = None
+    t2 = time.perf_counter()
+    return Checked(diags, program, model, {"parse_s": t1 - t0, "check_s": t2 - t1})
+
+
+def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None = None) -> "Solution | None":
+    """From a checked model to every body's pose in every situation."""
+    from rapt.network.build import build_network
+    from rapt.reduce.engine import reduce_network
+    from rapt.solve.place import place
+
+    options = options or SolveOptions()
+    network = build_network(model)
+    reduction = reduce_network(network, diags, max_cycle=options.max_cycle)
+    if diags.has_errors:
+        return None
+    return place(model, network, reduction, diags, options)
+
+
+def solve_source(source: str, filename: str = "<input>", options: SolveOptions | None = None) -> Solved:
+    t0 = time.perf_counter()
+    checked = check_source(source, filename)
+    solution = None
+    t1 = time.perf_counter()
+    if checked.model is not None:
+        solution = solve_model(checked.model, checked.diagnostics, options)
+    t2 = time.perf_counter()
+    timing = dict(checked.timing)
+    timing["solve_s"] = t2 - t1
+    timing["total_s"] = t2 - t0
+    return Solved(checked.diagnostics, checked.model, solution, timing)
