@@ -45,6 +45,8 @@ class Code(Enum):
     ZERO_VECTOR = ("zero-vector", "{what} must not be the zero vector")
     BAD_RADIUS = ("bad-radius", "radius must be > 0, got {value}")
     BAD_NUMBER = ("bad-number", "{value} is not a finite number")
+    REFDIR_PARALLEL = ("refdir-parallel", "REFDIR of {feature} is parallel to its {axis}, so it fixes no x axis")
+    REFDIR_ON_VERTEX = ("refdir-on-vertex", "REFDIR has no meaning on VERTEX {feature}: a VERTEX frame has the body's axes")
     BAD_FEATURE_KINDS = ("bad-feature-kinds", "{relation} does not accept {kind1} and {kind2}{hint}")
     RADIUS_MISMATCH = ("radius-mismatch", "FITS needs equal radii: {f1} has radius {r1}, {f2} has {r2}")
     SAME_BODY = ("same-body", "{relation} relates two features of the same body {body}")

@@ -1,0 +1,284 @@
+"""From the AST to the checked `Model`, reporting every problem it finds.
+
+Declarations (points, vectors, bodies) are collected first, so a name may be
+used before the line that defines it. Then the statements are walked in order:
+relations belong to the current situation, each action ends it.
+
+>>> from rapt.diagnostics import Diagnostics
+>>> from rapt.syntax import parse
+>>> d = Diagnostics()
+>>> m = build_model(parse("B = BODY/\\n F = FACE/ 0,0,0, 0,0,1\\nTERBOD\\nFIX / B\\nMOVE / B\\n", d), d)
+>>> [s.name for s in m.situations], m.relations[0].text, m.actions[0].situation
+(['S0', 'S1'], 'FIX / B', 0)
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from rapt.diagnostics import Code, Diagnostics, Span
+from rapt.diagnostics.suggest import did_you_mean
+from rapt.model import frames
+from rapt.model.kinds import RELATION_SPECS, ActionKind, FeatureKind, RelationKind
+from rapt.model.model import Action, Body, Feature, FeatureRef, Model, Relation, Situation
+from rapt.syntax import ast as A
+
+_DIRECTION_NAME = {
+    FeatureKind.FACE: "normal",
+    FeatureKind.SHAFT: "axis",
+    FeatureKind.HOLE: "axis",
+    FeatureKind.EDGE: "direction",
+}
+_RADIUS_TOL = 1e-9
+
+
+class _Builder:
+    def __init__(self, program: A.Program, diags: Diagnostics) -> None:
+        self.program = program
+        self.diags = diags
+        self.geometry: dict[str, A.GeometryDef] = {}
+        self.top_names: dict[str, tuple[str, Span]] = {}   # name -> (what, span)
+        self.model = Model()
+
+    # --- declarations --------------------------------------------------------
+    def declare(self, name: A.Name, what: str) -> bool:
+        prev = self.top_names.get(name.text)
+        if prev is not None:
+            self.diags.error(Code.DUPLICATE_NAME, name.span, what=what, name=name.text, line=prev[1].line)
+            return False
+        self.top_names[name.text] = (what, name.span)
+        return True
+
+    def collect(self) -> None:
+        for s in self.program.statements:
+            if isinstance(s, A.GeometryDef):
+                if self.declare(s.name, s.kind.value.lower()):
+                    self.geometry[s.name.text] = s
+            elif isinstance(s, A.BodyDecl):
+                if self.declare(s.name, "body"):
+                    self.model.bodies[s.name.text] = self.body(s)
+                else:
+                    self.body(s)  # still check its features
+
+    def resolve(self, v: A.Vec, what: str) -> np.ndarray | None:
+        """The three numbers of a point or vector, or None (reported)."""
+        seen: set[str] = set()
+        while isinstance(v, A.Name):
+            d = self.geometry.get(v.text)
+            if d is None:
+                hint = did_you_mean(v.text, self.geometry)
+                self.diags.error(Code.UNKNOWN_NAME, v.span, what=what, name=v.text, hint=hint)
+                return None
+            if v.text in seen:
+                self.diags.error(Code.SYNTAX, v.span, message=f"{v.text} is defined in terms of itself")
+                return None
+            seen.add(v.text)
+            v = d.value
+        return np.array(v.values, dtype=float)
+
+    def body(self, decl: A.BodyDecl) -> Body:
+        features: dict[str, Feature] = {}
+        first_span: dict[str, Span] = {}
+        for f in decl.features:
+            feature = self.feature(decl.name.text, f)
+            if f.name.text in features:
+                self.diags.error(Code.DUPLICATE_NAME, f.name.span, what=f"feature of {decl.name.text}",
+                                 name=f.name.text, line=first_span[f.name.text].line)
+                continue
+            first_span[f.name.text] = f.name.span
+            features[f.name.text] = feature
+        return Body(decl.name.text, features, decl.name.span)
+
+    def feature(self, body: str, f: A.FeatureDecl) -> Feature:
+        """The feature with its frame; on bad geometry, reported, with an identity frame."""
+        point = self.resolve(f.point, "point")
+        ok = point is not None
+        direction = None
+        if f.direction is not None:
+            dname = _DIRECTION_NAME[f.kind]
+            direction = self.resolve(f.direction, "vector")
+            if direction is not None and frames.is_zero(direction):
+                self.diags.error(Code.ZERO_VECTOR, _span(f.direction), what=f"the {dname} of {f.name.text}")
+                direction = None
+            ok = ok and direction is not None
+        refdir = None
+        if f.refdir is not None:
+            refdir = self.resolve(f.refdir, "vector")
+            if f.kind is FeatureKind.VERTEX:
+                self.diags.error(Code.REFDIR_ON_VERTEX, _span(f.refdir), feature=f.name.text)
+                refdir = None
+            elif refdir is not None and frames.is_zero(refdir):
+                self.diags.error(Code.ZERO_VECTOR, _span(f.refdir), what=f"the REFDIR of {f.name.text}")
+                refdir = None
+            elif refdir is not None and direction is not None and frames.refdir_parallel(refdir, direction):
+                self.diags.error(Code.REFDIR_PARALLEL, _span(f.refdir), feature=f.name.text,
+                                 axis=_DIRECTION_NAME[f.kind])
+                refdir = None
+            ok = ok and refdir is not None
+        radius = None
+        if f.radius is not None:
+            radius = f.radius.value
+            if not radius > 0:
+                self.diags.error(Code.BAD_RADIUS, f.radius.span, value=A.format_number(radius))
+        T = frames.feature2body(point, direction, refdir) if ok and point is not None else np.eye(4)
+        return Feature(f.name.text, f.kind, body, T, radius, f.name.span)
+
+    # --- references -------------------------------------------------------------
+    def body_ref(self, name: A.Name) -> Body | None:
+        b = self.model.bodies.get(name.text)
+        if b is None:
+            hint = did_you_mean(name.text, self.model.bodies)
+            self.diags.error(Code.UNKNOWN_BODY, name.span, name=name.text, hint=hint)
+        return b
+
+    def feature_ref(self, ref: A.FeatureRef) -> Feature | None:
+        b = self.body_ref(ref.body)
+        if b is None:
+            return None
+        f = b.features.get(ref.feature.text)
+        if f is None:
+            hint = did_you_mean(ref.feature.text, b.features)
+            self.diags.error(Code.UNKNOWN_FEATURE, ref.feature.span, body=b.name, name=ref.feature.text, hint=hint)
+        return f
+
+    # --- statements --------------------------------------------------------------
+    def statements(self) -> None:
+        situation = 0
+        names: dict[int, tuple[str, Span]] = {}
+        held: dict[tuple[str, str], Span] = {}   # (holder, part) -> GRASP span
+        for s in self.program.statements:
+            if isinstance(s, A.RelationStmt):
+                r = self.relation(s, situation)
+                if r is not None:
+                    self.model.relations.append(r)
+            elif isinstance(s, A.ActionStmt):
+                a = self.action(s, situation, held)
+                if a is not None:
+                    self.model.actions.append(a)
+                else:  # keep actions[i].situation == i for later stages
+                    self.model.actions.append(Action(s.kind, situation, s.body.text, None, None, None,
+                                                     s.span, s.text))
+                situation += 1
+            elif isinstance(s, A.SituStmt):
+                self.situ(s, situation, names)
+        explicit = {n: i for i, (n, _) in names.items()}
+        for i in range(situation + 1):
+            if i in names:
+                name, span = names[i]
+                self.model.situations.append(Situation(i, name, span))
+            else:
+                default = f"S{i}"
+                if default in explicit:
+                    j = explicit[default]
+                    self.diags.error(Code.DUPLICATE_SITU, names[j][1], name=default, index=i)
+                self.model.situations.append(Situation(i, default, None))
+
+    def situ(self, s: A.SituStmt, situation: int, names: dict[int, tuple[str, Span]]) -> None:
+        if situation in names:
+            self.diags.error(Code.SITU_RENAMED, s.name.span, index=situation, name=names[situation][0])
+            return
+        for i, (n, _) in names.items():
+            if n == s.name.text:
+                self.diags.error(Code.DUPLICATE_SITU, s.name.span, name=n, index=i)
+                return
+        names[situation] = (s.name.text, s.span)
+
+    def relation(self, s: A.RelationStmt, situation: int) -> Relation | None:
+        if s.kind is RelationKind.FIX_BODY:
+            assert s.body is not None
+            if self.body_ref(s.body) is None:
+                return None
+            return Relation(s.kind, situation, None, None, s.body.text, s.span, s.text)
+        assert s.a is not None and s.b is not None
+        fa, fb = self.feature_ref(s.a), self.feature_ref(s.b)
+        if fa is None or fb is None:
+            return None
+        spec = RELATION_SPECS[s.kind]
+        bad = False
+        if not spec.accepts(fa.kind, fb.kind):
+            self.diags.error(Code.BAD_FEATURE_KINDS, s.span, relation=s.kind.value, kind1=fa.kind.value,
+                             kind2=fb.kind.value, hint=f" ({spec.hint})")
+            bad = True
+        if fa.body == fb.body:
+            self.diags.error(Code.SAME_BODY, s.b.span, relation=s.kind.value, body=fa.body)
+            bad = True
+        if not bad and s.kind is RelationKind.FITS:
+            assert fa.radius is not None and fb.radius is not None
+            if abs(fa.radius - fb.radius) > _RADIUS_TOL * max(1.0, abs(fa.radius), abs(fb.radius)):
+                self.diags.error(Code.RADIUS_MISMATCH, s.span, f1=f"{fa.name} OF {fa.body}",
+                                 r1=A.format_number(fa.radius), f2=f"{fb.name} OF {fb.body}",
+                                 r2=A.format_number(fb.radius))
+                bad = True
+        if bad:
+            return None
+        return Relation(s.kind, situation, FeatureRef(fa.body, fa.name), FeatureRef(fb.body, fb.name),
+                        None, s.span, s.text)
+
+    def action(self, s: A.ActionStmt, situation: int, held: dict[tuple[str, str], Span]) -> Action | None:
+        body = self.body_ref(s.body)
+        if s.kind in (ActionKind.GRASP, ActionKind.RELEASE):
+            assert s.other is not None
+            part = self.body_ref(s.other)
+            if body is None or part is None:
+                return None
+            pair = (body.name, part.name)
+            if s.kind is ActionKind.GRASP:
+                if body.name == part.name:
+                    self.diags.error(Code.GRASP_SELF, s.other.span, body=body.name)
+                    return None
+                if pair in held:
+                    self.diags.error(Code.GRASP_TWICE, s.span, holder=body.name, part=part.name,
+                                     line=held[pair].line)
+                    return None
+                if _carries(held, part.name, body.name):
+                    self.diags.error(Code.GRASP_CYCLE, s.span, holder=body.name, part=part.name)
+                    return None
+                held[pair] = s.span
+            else:
+                if pair not in held:
+                    self.diags.error(Code.RELEASE_NOT_HELD, s.span, holder=body.name, part=part.name)
+                    return None
+                del held[pair]
+            return Action(s.kind, situation, body.name, None, None, part.name, s.span, s.text)
+        ref = None
+        if s.feature is not None:
+            f = self.feature_ref(s.feature)
+            if f is None or body is None:
+                return None
+            if f.body != body.name:
+                self.diags.error(Code.FOREIGN_FEATURE, s.feature.span, action=s.kind.value.split("_")[0],
+                                 body=body.name, feature=f.name, owner=f.body)
+                return None
+            ref = FeatureRef(f.body, f.name)
+        if body is None:
+            return None
+        amount = s.amount.value if s.amount is not None else None
+        return Action(s.kind, situation, body.name, ref, amount, None, s.span, s.text)
+
+
+def _carries(held: dict[tuple[str, str], Span], carrier: str, target: str) -> bool:
+    """True if `carrier` holds `target`, directly or through a chain of grasps."""
+    stack, seen = [carrier], {carrier}
+    while stack:
+        b = stack.pop()
+        for holder, part in held:
+            if holder == b and part not in seen:
+                if part == target:
+                    return True
+                seen.add(part)
+                stack.append(part)
+    return False
+
+
+def _span(v: A.Vec) -> Span:
+    return v.span
+
+
+def build_model(program: A.Program, diags: Diagnostics) -> Model | None:
+    """The checked model, or None when `diags` got an error."""
+    b = _Builder(program, diags)
+    errors_before = len(diags.errors)
+    b.collect()
+    b.statements()
+    if len(diags.errors) > errors_before:
+        return None
+    return b.model

@@ -1,0 +1,233 @@
+"""The abstract syntax tree: frozen dataclasses, every node with its `Span`.
+
+Names are upper case (the language is case-insensitive). Numbers are floats as
+written (mm or degrees). A place that takes a point or a vector holds a `Vec`:
+an inline `Triple` or a `Name` defined by POINT/ or VECTOR/.
+
+Statement nodes also keep `text`, the statement as written (continuation lines
+joined with one space, comment removed, stripped), for messages.
+
+`strip_positions(node)` replaces every span by `NO_SPAN` and every text by ""
+so two trees can be compared by structure alone; `dump(node)` renders a tree
+as indented text (the golden files in tests/data/parse/).
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from enum import Enum
+from typing import Union
+
+from rapt.diagnostics import Span
+from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
+
+NO_SPAN = Span(0, 0, 0, 0)
+
+
+@dataclass(frozen=True)
+class Name:
+    text: str  # upper case
+    span: Span
+
+
+@dataclass(frozen=True)
+class Number:
+    value: float
+    span: Span
+
+
+@dataclass(frozen=True)
+class Triple:
+    x: float
+    y: float
+    z: float
+    span: Span
+
+    @property
+    def values(self) -> tuple[float, float, float]:
+        return (self.x, self.y, self.z)
+
+
+Vec = Union[Triple, Name]
+
+
+class GeometryKind(Enum):
+    POINT = "POINT"
+    VECTOR = "VECTOR"
+
+
+@dataclass(frozen=True)
+class GeometryDef:
+    """`NAME = POINT/ x, y, z` or `NAME = VECTOR/ x, y, z` (or another name)."""
+
+    name: Name
+    kind: GeometryKind
+    value: Vec
+    span: Span
+    text: str
+
+
+@dataclass(frozen=True)
+class FeatureRef:
+    """`FEATURE OF BODY`."""
+
+    feature: Name
+    body: Name
+    span: Span
+
+
+@dataclass(frozen=True)
+class FeatureDecl:
+    """`NAME = KIND/ point[, direction][, radius][, REFDIR, refdir]` inside a BODY block.
+
+    `direction` is the normal (FACE), axis (SHAFT, HOLE) or direction (EDGE);
+    None for a VERTEX. `radius` is set for SHAFT and HOLE only.
+    """
+
+    name: Name
+    kind: FeatureKind
+    point: Vec
+    direction: Vec | None
+    radius: Number | None
+    refdir: Vec | None
+    span: Span
+    text: str
+
+
+@dataclass(frozen=True)
+class BodyDecl:
+    """`NAME = BODY/`, its features, `TERBOD`. `span` covers the whole block."""
+
+    name: Name
+    features: tuple[FeatureDecl, ...]
+    header: Span          # the `NAME = BODY/` statement
+    end: Span | None      # the TERBOD statement; None when the block was not closed
+    span: Span
+    text: str             # the header statement
+
+
+@dataclass(frozen=True)
+class RelationStmt:
+    """A relation; for FIX_BODY `a` and `b` are None and `body` is set."""
+
+    kind: RelationKind
+    a: FeatureRef | None
+    b: FeatureRef | None
+    body: Name | None
+    span: Span
+    text: str
+
+
+@dataclass(frozen=True)
+class ActionStmt:
+    """An action. For GRASP/RELEASE, `body` is the holder and `other` the part."""
+
+    kind: ActionKind
+    body: Name
+    feature: FeatureRef | None
+    amount: Number | None
+    other: Name | None
+    span: Span
+    text: str
+
+
+@dataclass(frozen=True)
+class SituStmt:
+    name: Name
+    span: Span
+    text: str
+
+
+Statement = Union[GeometryDef, BodyDecl, RelationStmt, ActionStmt, SituStmt]
+
+
+@dataclass(frozen=True)
+class Program:
+    statements: tuple[Statement, ...]
+    fini: Span | None     # the FINI statement, if any
+    span: Span
+
+
+Node = Union[Program, GeometryDef, BodyDecl, FeatureDecl, RelationStmt, ActionStmt,
+             SituStmt, FeatureRef, Name, Number, Triple]
+
+
+def strip_positions(node: object) -> object:
+    """A copy of `node` with all spans set to NO_SPAN and all texts to "".
+
+    >>> a = Name("P", Span(1, 1, 1, 2)); strip_positions(a) == Name("P", NO_SPAN)
+    True
+    """
+    if isinstance(node, Span):
+        return NO_SPAN
+    if isinstance(node, tuple):
+        return tuple(strip_positions(n) for n in node)
+    if dataclasses.is_dataclass(node) and not isinstance(node, type):
+        changes: dict[str, object] = {}
+        for f in dataclasses.fields(node):
+            value = getattr(node, f.name)
+            changes[f.name] = "" if f.name == "text" and isinstance(value, str) and not isinstance(node, Name) \
+                else strip_positions(value)
+        return dataclasses.replace(node, **changes)  # type: ignore[arg-type]
+    return node
+
+
+def format_number(value: float) -> str:
+    """Shortest text that reads back as the same float.
+
+    >>> format_number(10.0), format_number(-3.5), format_number(1e-3)
+    ('10', '-3.5', '0.001')
+    """
+    if value == int(value) and abs(value) < 1e15:
+        return str(int(value))
+    return repr(value)
+
+
+def _span_text(span: Span) -> str:
+    return f"@{span.line}:{span.column}-{span.end_line}:{span.end_column}"
+
+
+def dump(node: object, spans: bool = True) -> str:
+    """Indented text of a tree, one node or field per line (stable: golden files)."""
+    out: list[str] = []
+    _dump(node, 0, "", out, spans)
+    return "\n".join(out) + "\n"
+
+
+def _dump(node: object, depth: int, label: str, out: list[str], spans: bool) -> None:
+    pad = "  " * depth + (f"{label}: " if label else "")
+    if node is None:
+        out.append(pad + "None")
+    elif isinstance(node, Name):
+        out.append(pad + f"Name {node.text}" + (f" {_span_text(node.span)}" if spans else ""))
+    elif isinstance(node, Number):
+        out.append(pad + f"Number {format_number(node.value)}" + (f" {_span_text(node.span)}" if spans else ""))
+    elif isinstance(node, Triple):
+        vals = ", ".join(format_number(v) for v in node.values)
+        out.append(pad + f"Triple ({vals})" + (f" {_span_text(node.span)}" if spans else ""))
+    elif isinstance(node, Span):
+        out.append(pad + _span_text(node))
+    elif isinstance(node, Enum):
+        out.append(pad + node.name)
+    elif isinstance(node, tuple):
+        out.append(pad + f"[{len(node)}]")
+        for item in node:
+            _dump(item, depth + 1, "", out, spans)
+    elif dataclasses.is_dataclass(node) and not isinstance(node, type):
+        head = type(node).__name__
+        span = getattr(node, "span", None)
+        if spans and isinstance(span, Span):
+            head += f" {_span_text(span)}"
+        out.append(pad + head)
+        for f in dataclasses.fields(node):
+            if f.name == "span":
+                continue
+            value = getattr(node, f.name)
+            if not spans and (f.name == "text" or isinstance(value, Span)):
+                continue
+            if f.name == "text":
+                out.append("  " * (depth + 1) + f"text: {value!r}")
+            else:
+                _dump(value, depth + 1, f.name, out, spans)
+    else:
+        out.append(pad + repr(node))

@@ -1,0 +1,130 @@
+"""Lexer: source text to logical statements of tokens.
+
+One statement per line; a line ending in `$` continues on the next; `$$` starts a
+comment. Tokens keep the line and column of the original text, so spans stay
+right across continuations. Statements are produced lazily, so nothing after
+FINI is ever looked at (the parser simply stops asking).
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from enum import Enum
+from typing import Iterator
+
+from rapt.diagnostics import Code, Diagnostics, Span
+
+RESERVED = frozenset({"OF", "PARLEL", "REFDIR", "TERBOD", "FINI"})
+
+
+class Tok(Enum):
+    NAME = "name"
+    NUMBER = "number"
+    COMMA = "','"
+    SLASH = "'/'"
+    EQUALS = "'='"
+    END = "the end of the statement"
+
+
+@dataclass(frozen=True)
+class Token:
+    kind: Tok
+    text: str          # as written
+    value: str         # upper-case text (NAME), the text otherwise
+    number: float      # NUMBER only (0.0 otherwise)
+    span: Span
+
+    def describe(self) -> str:
+        if self.kind is Tok.END:
+            return "the end of the statement"
+        if self.kind in (Tok.COMMA, Tok.SLASH, Tok.EQUALS):
+            return self.kind.value
+        return self.value
+
+
+@dataclass(frozen=True)
+class Statement:
+    """A logical statement: its tokens (ending with an END token) and its text."""
+
+    tokens: tuple[Token, ...]
+    text: str
+    span: Span
+    bad: bool          # a lexical error was reported; the parser skips it
+
+
+_TOKEN = re.compile(
+    r"(?P<ws>[ \t\f\v\ufeff]+)"
+    r"|(?P<number>[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)"
+    r"|(?P<name>[A-Za-z][A-Za-z0-9_]*)"
+    r"|(?P<punct>[,/=])"
+)
+_PUNCT = {",": Tok.COMMA, "/": Tok.SLASH, "=": Tok.EQUALS}
+
+
+def _tokenize_line(content: str, line: int, diags: Diagnostics) -> tuple[list[Token], bool]:
+    tokens: list[Token] = []
+    bad = False
+    pos = 0
+    while pos < len(content):
+        m = _TOKEN.match(content, pos)
+        if m is None:
+            ch = content[pos]
+            diags.error(Code.BAD_CHARACTER, Span.at(line, pos + 1), char=ch)
+            bad = True
+            pos += 1
+            continue
+        text = m.group()
+        span = Span(line, pos + 1, line, m.end() + 1)
+        if m.lastgroup == "number":
+            value = float(text)
+            if not math.isfinite(value):
+                diags.error(Code.BAD_NUMBER, span, value=text)
+                bad = True
+            tokens.append(Token(Tok.NUMBER, text, text, value, span))
+        elif m.lastgroup == "name":
+            tokens.append(Token(Tok.NAME, text, text.upper(), 0.0, span))
+        elif m.lastgroup == "punct":
+            tokens.append(Token(_PUNCT[text], text, text, 0.0, span))
+        pos = m.end()
+    return tokens, bad
+
+
+def statements(source: str, diags: Diagnostics) -> Iterator[Statement]:
+    """Yield the logical statements of `source`, lexical errors reported into `diags`."""
+    lines = source.splitlines()
+    tokens: list[Token] = []
+    pieces: list[str] = []
+    bad = False
+    last_line, last_col = 1, 1
+    for number, raw in enumerate(lines, start=1):
+        cut = raw.find("$$")
+        content = raw if cut < 0 else raw[:cut]
+        stripped = content.rstrip()
+        continued = stripped.endswith("$")
+        if continued:
+            content = stripped[:-1]
+        line_tokens, line_bad = _tokenize_line(content, number, diags)
+        tokens.extend(line_tokens)
+        bad = bad or line_bad
+        if content.strip():
+            pieces.append(content.strip())
+        last_line, last_col = number, len(content.rstrip()) + 1
+        if continued:
+            if number == len(lines):
+                diags.error(Code.DANGLING_CONTINUATION, Span.at(number, len(stripped)))
+            else:
+                continue
+        if tokens or bad:
+            yield _finish(tokens, pieces, bad, last_line, last_col)
+        tokens, pieces, bad = [], [], False
+
+
+def _finish(tokens: list[Token], pieces: list[str], bad: bool, line: int, col: int) -> Statement:
+    end = Token(Tok.END, "", "", 0.0, Span.at(line, col))
+    if tokens:
+        first, last = tokens[0].span, tokens[-1].span
+        span = Span(first.line, first.column, last.end_line, last.end_column)
+    else:
+        span = end.span
+    return Statement(tuple(tokens) + (end,), " ".join(pieces), span, bad)

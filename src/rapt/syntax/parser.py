@@ -1,0 +1,405 @@
+"""Parser: logical statements to a `Program`, with error recovery.
+
+Hand-written rather than lark, on purpose. RAPT is line-oriented and tiny: one
+statement per logical line, each a head word and a comma-separated argument
+list. A recursive-descent parser per statement knows at every point what it
+expects ("the axis of the SHAFT", "the body after OF"), so it can name the
+mistake (a missing comma, a missing OF) and often carry on as if the missing
+token were there, reporting several errors per run. Recovery is trivial: a
+statement that cannot be parsed is skipped and the next one is read. Keywords
+are not reserved (a feature may be called SHAFT), which a per-statement parser
+handles by position, where a generated LALR grammar would need contextual
+lexing tricks. Spans come straight from the tokens, correct across `$`
+continuation lines.
+"""
+from __future__ import annotations
+
+from rapt.diagnostics import Code, Diagnostics, Span
+from rapt.diagnostics.suggest import did_you_mean
+from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
+from rapt.syntax import ast as A
+from rapt.syntax.lexer import RESERVED, Statement, Tok, Token, statements
+
+RELATION_HEADS = {
+    "AGAINST": RelationKind.AGAINST,
+    "FITS": RelationKind.FITS,
+    "COPLANAR": RelationKind.COPLANAR,
+    "COAXIAL": RelationKind.COAXIAL,
+    "PARLEL": RelationKind.PARLEL,
+    "FIX": RelationKind.FIX,
+}
+ACTION_HEADS = {
+    "MOVE": ActionKind.MOVE,
+    "TWIST": ActionKind.TWIST,
+    "GRASP": ActionKind.GRASP,
+    "RELEASE": ActionKind.RELEASE,
+}
+OTHER_HEADS = ("SITU", "TERBOD", "FINI")
+ALL_HEADS = tuple(RELATION_HEADS) + tuple(ACTION_HEADS) + OTHER_HEADS
+FEATURE_WORDS = {k.value: k for k in FeatureKind}
+DEFINITION_WORDS = ("POINT", "VECTOR", "BODY") + tuple(FEATURE_WORDS)
+
+# The direction argument's name per feature kind, for messages.
+_DIRECTION_NAME = {
+    FeatureKind.FACE: "normal",
+    FeatureKind.SHAFT: "axis",
+    FeatureKind.HOLE: "axis",
+    FeatureKind.EDGE: "direction",
+}
+_FORMS = {
+    FeatureKind.FACE: "FACE/ point, normal [, REFDIR, vector]",
+    FeatureKind.SHAFT: "SHAFT/ point, axis, radius [, REFDIR, vector]",
+    FeatureKind.HOLE: "HOLE/ point, axis, radius [, REFDIR, vector]",
+    FeatureKind.EDGE: "EDGE/ point, direction [, REFDIR, vector]",
+    FeatureKind.VERTEX: "VERTEX/ point",
+}
+
+
+class _Abandon(Exception):
+    """The statement cannot be parsed further; it has been reported."""
+
+
+def _join(a: Span, b: Span) -> Span:
+    return Span(a.line, a.column, b.end_line, b.end_column)
+
+
+class _StatementParser:
+    """Parses one logical statement; errors go to `diags`."""
+
+    def __init__(self, stmt: Statement, diags: Diagnostics) -> None:
+        self.toks = stmt.tokens
+        self.text = stmt.text
+        self.span = stmt.span
+        self.diags = diags
+        self.pos = 0
+
+    # --- token access ---------------------------------------------------
+    def peek(self, ahead: int = 0) -> Token:
+        return self.toks[min(self.pos + ahead, len(self.toks) - 1)]
+
+    def advance(self) -> Token:
+        tok = self.peek()
+        if tok.kind is not Tok.END:
+            self.pos += 1
+        return tok
+
+    def at_word(self, word: str) -> bool:
+        tok = self.peek()
+        return tok.kind is Tok.NAME and tok.value == word
+
+    def fail(self, span: Span, message: str, code: Code = Code.SYNTAX, **args: object) -> _Abandon:
+        if code is Code.SYNTAX:
+            self.diags.error(code, span, message=message)
+        else:
+            self.diags.error(code, span, **args)
+        return _Abandon()
+
+    def expected(self, what: str) -> _Abandon:
+        tok = self.peek()
+        return self.fail(tok.span, f"expected {what}, found {tok.describe()}")
+
+    def expect(self, kind: Tok, what: str) -> Token:
+        if self.peek().kind is not kind:
+            raise self.expected(what)
+        return self.advance()
+
+    def comma(self, between: str) -> None:
+        """Expect ','; if the next token could start the next argument, report and go on."""
+        tok = self.peek()
+        if tok.kind is Tok.COMMA:
+            self.advance()
+        elif tok.kind in (Tok.NAME, Tok.NUMBER):
+            self.diags.error(Code.MISSING_COMMA, tok.span, what=between)
+        else:
+            raise self.expected(f"',' between {between}")
+
+    def more(self) -> bool:
+        """True if a ',' follows (consumed), False at the end of the statement."""
+        tok = self.peek()
+        if tok.kind is Tok.END:
+            return False
+        if tok.kind is Tok.COMMA:
+            self.advance()
+            return True
+        raise self.fail(tok.span, f"unexpected {tok.describe()}: expected ',' or the end of the statement")
+
+    def end(self, form: str) -> None:
+        tok = self.peek()
+        if tok.kind is not Tok.END:
+            raise self.fail(tok.span, f"unexpected {tok.describe()} after the end of the statement; the form is {form}")
+
+    # --- pieces -----------------------------------------------------------
+    def name(self, what: str) -> A.Name:
+        tok = self.peek()
+        if tok.kind is not Tok.NAME:
+            raise self.expected(what)
+        self.advance()
+        if tok.value in RESERVED:
+            self.diags.error(Code.RESERVED_WORD, tok.span, name=tok.value)
+        return A.Name(tok.value, tok.span)
+
+    def number(self, what: str) -> A.Number:
+        tok = self.peek()
+        if tok.kind is not Tok.NUMBER:
+            raise self.expected(what)
+        self.advance()
+        return A.Number(tok.number, tok.span)
+
+    def vec(self, what: str) -> A.Vec:
+        """A point or vector: a name defined by POINT/ or VECTOR/, or three numbers."""
+        tok = self.peek()
+        if tok.kind is Tok.NAME and tok.value not in RESERVED:
+            self.advance()
+            return A.Name(tok.value, tok.span)
+        if tok.kind is not Tok.NUMBER:
+            raise self.expected(f"{what} (a name or three numbers)")
+        x = self.advance()
+        self.comma(f"the coordinates of {what}")
+        y = self.number(f"the y coordinate of {what}")
+        self.comma(f"the coordinates of {what}")
+        z = self.number(f"the z coordinate of {what}")
+        return A.Triple(x.number, y.value, z.value, _join(x.span, z.span))
+
+    def feature_ref(self, what: str) -> A.FeatureRef:
+        feature = self.name(f"{what} (FEATURE OF BODY)")
+        tok = self.peek()
+        if tok.kind is Tok.NAME and tok.value == "OF":
+            self.advance()
+            body = self.name(f"the body after OF (in {feature.text} OF BODY)")
+        elif tok.kind is Tok.NAME and tok.value not in RESERVED:
+            self.diags.error(Code.MISSING_OF, tok.span, feature=feature.text)
+            self.advance()
+            body = A.Name(tok.value, tok.span)
+        else:
+            raise self.fail(
+                tok.span,
+                f"expected OF after the feature {feature.text}, found {tok.describe()}: "
+                f"name the body it belongs to, as in {feature.text} OF BODY",
+            )
+        return A.FeatureRef(feature, body, _join(feature.span, body.span))
+
+    def slash(self, head: Token) -> None:
+        if self.peek().kind is Tok.SLASH:
+            self.advance()
+        else:
+            raise self.expected(f"'/' after {head.value}")
+
+    # --- statements ---------------------------------------------------------
+    def definition(self) -> A.GeometryDef | A.FeatureDecl | A.Name:
+        """`NAME = KIND/ ...`. Returns a bare Name for `NAME = BODY/`."""
+        name = self.name("a name")
+        self.advance()  # '='
+        word = self.peek()
+        if word.kind is not Tok.NAME:
+            raise self.expected("POINT, VECTOR, BODY or a feature kind after '='")
+        kind = word.value
+        if kind not in DEFINITION_WORDS:
+            raise self.fail(word.span, "", Code.UNKNOWN_STATEMENT, word=kind,
+                            hint=did_you_mean(kind, DEFINITION_WORDS))
+        self.advance()
+        if kind == "BODY":
+            if self.peek().kind is Tok.SLASH:
+                self.advance()
+            self.end("NAME = BODY/ (its features follow on the next lines, then TERBOD)")
+            return name
+        self.slash(word)
+        if kind in ("POINT", "VECTOR"):
+            gkind = A.GeometryKind(kind)
+            value = self.vec(f"the {kind.lower()}")
+            self.end(f"NAME = {kind}/ x, y, z")
+            return A.GeometryDef(name, gkind, value, self.span, self.text)
+        return self.feature(name, FEATURE_WORDS[kind])
+
+    def feature(self, name: A.Name, kind: FeatureKind) -> A.FeatureDecl:
+        form = _FORMS[kind]
+        point = self.vec("the point")
+        direction: A.Vec | None = None
+        radius: A.Number | None = None
+        refdir: A.Vec | None = None
+        if kind is FeatureKind.VERTEX:
+            if self.peek().kind is Tok.COMMA and self.peek(1).kind is Tok.NAME and self.peek(1).value == "REFDIR":
+                self.advance()
+                self.advance()
+                self.comma("REFDIR and its vector")
+                refdir = self.vec("the REFDIR vector")
+            elif self.peek().kind is not Tok.END:
+                raise self.fail(self.peek().span, f"a VERTEX takes only a point: {form}")
+            self.end(form)
+            return A.FeatureDecl(name, kind, point, None, None, refdir, self.span, self.text)
+        dname = _DIRECTION_NAME[kind]
+        if self.peek().kind is Tok.END:
+            raise self.fail(self.peek().span, f"{kind.value} needs its {dname} after the point: {form}")
+        self.comma(f"the point and the {dname}")
+        direction = self.vec(f"the {dname}")
+        if kind in (FeatureKind.SHAFT, FeatureKind.HOLE):
+            if self.peek().kind is Tok.END or self.at_word("REFDIR") or (
+                self.peek().kind is Tok.COMMA and self.peek(1).kind is Tok.NAME
+            ):
+                raise self.fail(self.peek().span, f"a {kind.value} needs a radius after its axis: {form}")
+            self.comma("the axis and the radius")
+            radius = self.number("the radius")
+        if self.peek().kind is Tok.END:
+            return A.FeatureDecl(name, kind, point, direction, radius, None, self.span, self.text)
+        what = "the radius" if radius is not None else f"the {dname}"
+        if self.peek().kind is Tok.COMMA and self.peek(1).kind is Tok.NUMBER and radius is None:
+            raise self.fail(self.peek(1).span, f"unexpected number: a {kind.value} has no radius; the form is {form}")
+        self.comma(f"{what} and REFDIR")
+        if not self.at_word("REFDIR"):
+            raise self.expected(f"REFDIR or the end of the statement ({form})")
+        self.advance()
+        self.comma("REFDIR and its vector")
+        refdir = self.vec("the REFDIR vector")
+        self.end(form)
+        return A.FeatureDecl(name, kind, point, direction, radius, refdir, self.span, self.text)
+
+    def relation(self, head: Token) -> A.RelationStmt:
+        kind = RELATION_HEADS[head.value]
+        self.slash(head)
+        if kind is RelationKind.FIX:
+            first = self.peek()
+            after = self.peek(1)
+            if first.kind is Tok.NAME and after.kind is Tok.END:
+                body = self.name("the body")
+                return A.RelationStmt(RelationKind.FIX_BODY, None, None, body, self.span, self.text)
+            if first.kind is Tok.NAME and after.kind is Tok.COMMA and self.peek(3).kind is not Tok.NAME:
+                raise self.fail(self.span, "FIX takes one body (FIX / B) or two features "
+                                           "(FIX / F1 OF B1, F2 OF B2)")
+        form = f"{head.value} / F1 OF B1, F2 OF B2"
+        a = self.feature_ref("the first feature")
+        self.comma("the two features")
+        b = self.feature_ref("the second feature")
+        self.end(form)
+        return A.RelationStmt(kind, a, b, None, self.span, self.text)
+
+    def action(self, head: Token) -> A.ActionStmt:
+        kind = ACTION_HEADS[head.value]
+        self.slash(head)
+        if kind in (ActionKind.GRASP, ActionKind.RELEASE):
+            holder = self.name("the holder")
+            self.comma("the holder and the part")
+            part = self.name("the part it holds")
+            self.end(f"{head.value} / HOLDER, PART")
+            return A.ActionStmt(kind, holder, None, None, part, self.span, self.text)
+        body = self.name("the body to move")
+        if kind is ActionKind.MOVE:
+            if self.peek().kind is Tok.END:
+                return A.ActionStmt(kind, body, None, None, None, self.span, self.text)
+            form = "MOVE / B or MOVE / B, PARLEL, F OF B [, distance]"
+            self.comma("the body and PARLEL")
+            if not self.at_word("PARLEL"):
+                raise self.expected(f"PARLEL ({form})")
+            self.advance()
+            self.comma("PARLEL and the feature")
+            kind = ActionKind.MOVE_PARLEL
+            amount_name = "the distance"
+        else:
+            form = "TWIST / B, F OF B [, angle]"
+            self.comma("the body and the feature")
+            amount_name = "the angle"
+        feature = self.feature_ref("the feature")
+        amount = None
+        if self.peek().kind is not Tok.END:
+            self.comma(f"the feature and {amount_name}")
+            amount = self.number(amount_name)
+        self.end(form)
+        return A.ActionStmt(kind, body, feature, amount, None, self.span, self.text)
+
+    def situ(self, head: Token) -> A.SituStmt:
+        self.slash(head)
+        name = self.name("the situation's name")
+        self.end("SITU / NAME")
+        return A.SituStmt(name, self.span, self.text)
+
+
+class _OpenBody:
+    def __init__(self, name: A.Name, header: Span, text: str) -> None:
+        self.name = name
+        self.header = header
+        self.text = text
+        self.features: list[A.FeatureDecl] = []
+
+    def close(self, end: Span | None) -> A.BodyDecl:
+        last = end or (self.features[-1].span if self.features else self.header)
+        return A.BodyDecl(self.name, tuple(self.features), self.header, end,
+                          _join(self.header, last), self.text)
+
+
+def parse(source: str, diags: Diagnostics) -> A.Program:
+    """Parse a whole program; errors are reported into `diags`, never raised.
+
+    >>> from rapt.diagnostics import Diagnostics
+    >>> p = parse("B = BODY/\\n  F = FACE/ 0,0,0, 0,0,1\\nTERBOD\\nFIX / B\\n", Diagnostics())
+    >>> [type(s).__name__ for s in p.statements]
+    ['BodyDecl', 'RelationStmt']
+    """
+    out: list[A.Statement] = []
+    body: _OpenBody | None = None
+    fini: Span | None = None
+    last = Span(1, 1, 1, 1)
+
+    for stmt in statements(source, diags):
+        last = stmt.span
+        if stmt.bad:
+            continue
+        p = _StatementParser(stmt, diags)
+        first, second = p.peek(0), p.peek(1)
+        try:
+            if first.kind is Tok.NAME and second.kind is Tok.EQUALS:
+                node = p.definition()
+                if isinstance(node, A.Name):
+                    if body is not None:
+                        diags.error(Code.NESTED_BODY, node.span, body=node.text, outer=body.name.text)
+                        out.append(body.close(None))
+                    body = _OpenBody(node, stmt.span, stmt.text)
+                elif isinstance(node, A.FeatureDecl):
+                    if body is None:
+                        diags.error(Code.FEATURE_OUTSIDE_BODY, node.name.span, feature=node.name.text)
+                    else:
+                        body.features.append(node)
+                else:
+                    out.append(node)
+                continue
+            if first.kind is not Tok.NAME:
+                raise p.fail(first.span, f"a statement starts with a word, not {first.describe()}")
+            head = first.value
+            if head == "FINI":
+                fini = stmt.span
+                break
+            if head == "TERBOD":
+                p.advance()
+                if body is None:
+                    diags.error(Code.STRAY_TERBOD, first.span)
+                    p.end("TERBOD")
+                    continue
+                p.end("TERBOD")
+                out.append(body.close(stmt.span))
+                body = None
+                continue
+            if head in DEFINITION_WORDS and second.kind is Tok.SLASH:
+                raise p.fail(first.span, f"a {head} needs a name: NAME = {head}/ ...")
+            if head in DEFINITION_WORDS + ALL_HEADS or second.kind is not Tok.NAME \
+                    or second.value not in DEFINITION_WORDS:
+                pass
+            else:
+                raise p.fail(second.span, f"expected '=' between {first.value} and {second.value}")
+            if head not in ALL_HEADS:
+                raise p.fail(first.span, "", Code.UNKNOWN_STATEMENT, word=head,
+                             hint=did_you_mean(head, ALL_HEADS + DEFINITION_WORDS))
+            if body is not None:
+                diags.error(Code.STATEMENT_IN_BODY, first.span, statement=head)
+                out.append(body.close(None))
+                body = None
+            p.advance()
+            if head in RELATION_HEADS:
+                out.append(p.relation(first))
+            elif head in ACTION_HEADS:
+                out.append(p.action(first))
+            else:
+                out.append(p.situ(first))
+        except _Abandon:
+            continue
+
+    if body is not None:
+        diags.error(Code.UNCLOSED_BODY, body.name.span, body=body.name.text)
+        out.append(body.close(None))
+    return A.Program(tuple(out), fini, Span(1, 1, last.end_line, last.end_column))

@@ -1,0 +1,73 @@
+"""Pretty-printer: a `Program` back to canonical source text.
+
+`parse(print_program(p))` gives `p` again up to positions (spans and texts).
+"""
+from __future__ import annotations
+
+from rapt.model.kinds import ActionKind, RelationKind
+from rapt.syntax import ast as A
+from rapt.syntax.ast import format_number
+
+
+def _vec(v: A.Vec) -> str:
+    if isinstance(v, A.Name):
+        return v.text
+    return ", ".join(format_number(c) for c in v.values)
+
+
+def _ref(r: A.FeatureRef) -> str:
+    return f"{r.feature.text} OF {r.body.text}"
+
+
+def print_feature(f: A.FeatureDecl) -> str:
+    args = [_vec(f.point)]
+    if f.direction is not None:
+        args.append(_vec(f.direction))
+    if f.radius is not None:
+        args.append(format_number(f.radius.value))
+    if f.refdir is not None:
+        args += ["REFDIR", _vec(f.refdir)]
+    return f"{f.name.text} = {f.kind.value}/ {', '.join(args)}"
+
+
+def print_statement(s: A.Statement) -> str:
+    """One statement (a BODY block takes several lines)."""
+    if isinstance(s, A.GeometryDef):
+        return f"{s.name.text} = {s.kind.value}/ {_vec(s.value)}"
+    if isinstance(s, A.BodyDecl):
+        lines = [f"{s.name.text} = BODY/"]
+        lines += ["  " + print_feature(f) for f in s.features]
+        lines.append("TERBOD")
+        return "\n".join(lines)
+    if isinstance(s, A.RelationStmt):
+        if s.kind is RelationKind.FIX_BODY:
+            assert s.body is not None
+            return f"FIX / {s.body.text}"
+        assert s.a is not None and s.b is not None
+        return f"{s.kind.value} / {_ref(s.a)}, {_ref(s.b)}"
+    if isinstance(s, A.ActionStmt):
+        if s.kind in (ActionKind.GRASP, ActionKind.RELEASE):
+            assert s.other is not None
+            return f"{s.kind.value} / {s.body.text}, {s.other.text}"
+        if s.kind is ActionKind.MOVE:
+            return f"MOVE / {s.body.text}"
+        assert s.feature is not None
+        parts = [s.body.text]
+        if s.kind is ActionKind.MOVE_PARLEL:
+            parts.append("PARLEL")
+        parts.append(_ref(s.feature))
+        if s.amount is not None:
+            parts.append(format_number(s.amount.value))
+        head = "MOVE" if s.kind is ActionKind.MOVE_PARLEL else "TWIST"
+        return f"{head} / {', '.join(parts)}"
+    if isinstance(s, A.SituStmt):
+        return f"SITU / {s.name.text}"
+    raise AssertionError(f"not a statement: {s!r}")
+
+
+def print_program(program: A.Program) -> str:
+    """The whole program, one statement per line, FINI last if the source had it."""
+    lines = [print_statement(s) for s in program.statements]
+    if program.fini is not None:
+        lines.append("FINI")
+    return "\n".join(lines) + "\n" if lines else ""
