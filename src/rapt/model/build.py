@@ -81,8 +81,8 @@ class _Builder:
         for f in decl.features:
             feature = self.feature(decl.name.text, f)
             if f.name.text in features:
-                self.diags.error(Code.DUPLICATE_NAME, f.name.span, what=f"feature of {decl.name.text}",
-                                 name=f.name.text, line=first_span[f.name.text].line)
+                self.diags.error(Code.DUPLICATE_NAME, f.name.span, what="feature",
+                                 name=f"{f.name.text} OF {decl.name.text}", line=first_span[f.name.text].line)
                 continue
             first_span[f.name.text] = f.name.span
             features[f.name.text] = feature
@@ -143,7 +143,7 @@ class _Builder:
     # --- statements --------------------------------------------------------------
     def statements(self) -> None:
         situation = 0
-        names: dict[int, tuple[str, Span]] = {}
+        names: dict[int, tuple[str, Span, Span]] = {}   # index -> (name, SITU span, name span)
         held: dict[tuple[str, str], Span] = {}   # (holder, part) -> GRASP span
         for s in self.program.statements:
             if isinstance(s, A.RelationStmt):
@@ -160,27 +160,27 @@ class _Builder:
                 situation += 1
             elif isinstance(s, A.SituStmt):
                 self.situ(s, situation, names)
-        explicit = {n: i for i, (n, _) in names.items()}
+        explicit = {n: i for i, (n, _, _) in names.items()}
         for i in range(situation + 1):
             if i in names:
-                name, span = names[i]
+                name, span, _ = names[i]
                 self.model.situations.append(Situation(i, name, span))
             else:
                 default = f"S{i}"
                 if default in explicit:
                     j = explicit[default]
-                    self.diags.error(Code.DUPLICATE_SITU, names[j][1], name=default, index=i)
+                    self.diags.error(Code.DUPLICATE_SITU, names[j][2], name=default, index=i)
                 self.model.situations.append(Situation(i, default, None))
 
-    def situ(self, s: A.SituStmt, situation: int, names: dict[int, tuple[str, Span]]) -> None:
+    def situ(self, s: A.SituStmt, situation: int, names: dict[int, tuple[str, Span, Span]]) -> None:
         if situation in names:
             self.diags.error(Code.SITU_RENAMED, s.name.span, index=situation, name=names[situation][0])
             return
-        for i, (n, _) in names.items():
+        for i, (n, _, _) in names.items():
             if n == s.name.text:
                 self.diags.error(Code.DUPLICATE_SITU, s.name.span, name=n, index=i)
                 return
-        names[situation] = (s.name.text, s.span)
+        names[situation] = (s.name.text, s.span, s.name.span)
 
     def relation(self, s: A.RelationStmt, situation: int) -> Relation | None:
         if s.kind is RelationKind.FIX_BODY:

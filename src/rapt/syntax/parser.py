@@ -154,11 +154,16 @@ class _StatementParser:
         if tok.kind is not Tok.NUMBER:
             raise self.expected(f"{what} (a name or three numbers)")
         x = self.advance()
-        self.comma(f"the coordinates of {what}")
+        self.coordinate_comma(what)
         y = self.number(f"the y coordinate of {what}")
-        self.comma(f"the coordinates of {what}")
+        self.coordinate_comma(what)
         z = self.number(f"the z coordinate of {what}")
         return A.Triple(x.number, y.value, z.value, _join(x.span, z.span))
+
+    def coordinate_comma(self, what: str) -> None:
+        if self.peek().kind is Tok.END:
+            raise self.fail(self.peek().span, f"{what} needs three coordinates x, y, z")
+        self.comma(f"the coordinates of {what}")
 
     def feature_ref(self, what: str) -> A.FeatureRef:
         feature = self.name(f"{what} (FEATURE OF BODY)")
