@@ -1,0 +1,19 @@
+"""rapt.algebra: rigid transforms, displacement subgroups, cosets and their algebra.
+
+Independent of the language: everything here is geometry on 4x4 arrays.
+"""
+from __future__ import annotations
+
+from . import transforms
+from .cosets import Coset
+from .relations import (
+    against_faces, coaxial, coplanar, fits, fix, free, identity_link, parlel, prismatic, twist,
+)
+from .subgroups import DIM, Subgroup, SubgroupKind
+from .tolerance import DEFAULT_TOL, Tolerance
+
+__all__ = [
+    "transforms", "Coset", "Subgroup", "SubgroupKind", "DIM", "Tolerance", "DEFAULT_TOL",
+    "against_faces", "coplanar", "fits", "coaxial", "parlel", "fix", "prismatic", "twist",
+    "free", "identity_link",
+]

@@ -1,0 +1,78 @@
+"""Cosets H a: the set of relative positions one link of the network allows.
+
+``Coset(group, rep)`` is ``{h @ rep : h in group}``; the group is expressed in the frame
+the relative position maps into (for ``b2a``, a's body frame).
+
+>>> from .subgroups import planar
+>>> c = Coset(planar((0, 0, 1)), translation((0, 0, 5)))
+>>> c.dim, c.contains(translation((3, 4, 5)))
+(3, True)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _vec as V
+from .subgroups import Subgroup, join, split
+from .tolerance import DEFAULT_TOL, Tolerance
+from .transforms import ArrayLike, inverse, translation
+
+__all__ = ["Coset"]
+
+
+def _mul_inv(T: np.ndarray, a: np.ndarray) -> tuple[V.Mat, V.Vec]:
+    """T @ a^-1 as (rotation, translation) tuples."""
+    RT, tT = split(T)
+    Ra, ta = split(a)
+    R = V.matmul(RT, V.transpose(Ra))
+    return R, V.sub(tT, V.matvec(R, ta))
+
+
+@dataclass(frozen=True, eq=False)
+class Coset:
+    """The right coset ``group @ rep``; ``rep`` is one member (4x4)."""
+
+    group: Subgroup
+    rep: np.ndarray
+
+    def __post_init__(self) -> None:
+        # Cheap shape check only: cosets are built in the inner loop; frames are validated
+        # where they enter (rapt.algebra.relations, transforms.check_transform).
+        if getattr(self.rep, "shape", None) != (4, 4):
+            raise ValueError(f"coset representative must be 4x4, got {getattr(self.rep, 'shape', None)}")
+
+    @property
+    def dim(self) -> int:
+        return self.group.dim
+
+    def contains(self, T: np.ndarray, tol: Tolerance = DEFAULT_TOL) -> bool:
+        """T @ rep^-1 is in the group within tol."""
+        return self.group._contains(*_mul_inv(T, self.rep), tol)
+
+    def project(self, T: np.ndarray) -> np.ndarray:
+        """A member near T: the group member nearest T rep^-1, times rep (exact for members)."""
+        return join(*self.group._project(*_mul_inv(T, self.rep))) @ self.rep
+
+    def inverse(self) -> Coset:
+        """The set of inverses: rep^-1 H = (rep^-1 H rep) rep^-1."""
+        ri = inverse(self.rep)
+        return Coset(self.group.conjugate(ri), ri)
+
+    def transport(self, left: np.ndarray, right: np.ndarray) -> Coset:
+        """left @ C @ right = (left H left^-1) (left rep right)."""
+        return Coset(self.group.conjugate(left), left @ self.rep @ right)
+
+    def element(self, params: ArrayLike) -> np.ndarray:
+        """group.element(params) @ rep."""
+        return self.group.element(params) @ self.rep
+
+    def describe(self) -> str:
+        """Plain English: the group's motion applied after the representative."""
+        if self.group.dim == 0:
+            return "fixed"
+        return self.group.describe()
+
+    def __repr__(self) -> str:
+        return f"Coset({self.group.describe()}; rep translation {np.round(self.rep[:3, 3], 6).tolist()})"

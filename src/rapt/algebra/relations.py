@@ -1,0 +1,104 @@
+"""The language's relations and actions as cosets of the relative position.
+
+A relation between feature frames F_a (feature2body of a) and F_b says
+``W_b = W_a @ c @ g`` with ``W = body2world @ feature2body``, g in a standard subgroup G0
+(expressed in a's feature frame, z = the feature's normal or axis) and a fixed frame change
+c. Hence ``b2a = P_a^-1 P_b = F_a c g F_b^-1``, in the coset
+``conjugate(F_a c, G0) @ (F_a c F_b^-1)``.
+
+Action links relate a body's instance in situation k to k+1 (``b2a = P_k^-1 P_{k+1}``), with
+the feature frame F in that body's coordinates.
+
+>>> import numpy as np
+>>> c = against_faces(np.eye(4), np.eye(4))
+>>> c.dim, c.contains(np.diag([1.0, -1, -1, 1]))
+(3, True)
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import subgroups as sg
+from .cosets import Coset
+from .subgroups import Subgroup
+from .transforms import check_transform, half_turn_x, inverse, rotation, translation
+
+_EZ = (0.0, 0.0, 1.0)
+_O = (0.0, 0.0, 0.0)
+_HALF_X = half_turn_x()
+_I = np.eye(4)
+
+
+def _relation(G0: Subgroup, Fa: np.ndarray, Fb: np.ndarray, opposed: bool) -> Coset:
+    Fa = check_transform(Fa, "feature frame of a")
+    Fb = check_transform(Fb, "feature frame of b")
+    A = Fa @ _HALF_X if opposed else Fa
+    return Coset(G0.conjugate(A), A @ inverse(Fb))
+
+
+def against_faces(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
+    """AGAINST face, face: one plane, normals opposed (planar gliding G, 3 DOF)."""
+    return _relation(sg.planar(_EZ), Fa, Fb, opposed=True)
+
+
+def coplanar(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
+    """COPLANAR face, face: one plane, normals the same way (G, 3 DOF)."""
+    return _relation(sg.planar(_EZ), Fa, Fb, opposed=False)
+
+
+def fits(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
+    """FITS shaft, hole: axes on one line, pointing opposite ways (cylinder C, 2 DOF)."""
+    return _relation(sg.cylinder(_O, _EZ), Fa, Fb, opposed=True)
+
+
+def coaxial(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
+    """COAXIAL: axes on one line, pointing the same way (C, 2 DOF)."""
+    return _relation(sg.cylinder(_O, _EZ), Fa, Fb, opposed=False)
+
+
+def parlel(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
+    """PARLEL: z axes point the same way (Schoenflies X, 4 DOF)."""
+    return _relation(sg.schoenflies(_EZ), Fa, Fb, opposed=False)
+
+
+def fix(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
+    """FIX feature, feature: the two feature frames coincide (E, 0 DOF)."""
+    return _relation(sg.identity(), Fa, Fb, opposed=False)
+
+
+def _axis(F: np.ndarray) -> np.ndarray:
+    F = check_transform(F, "feature frame")
+    return F[:3, 2].copy()
+
+
+def prismatic(F: np.ndarray, d: float | None = None) -> Coset:
+    """MOVE ... PARLEL, F [, d]: translation along F's z axis (body coordinates)."""
+    u = _axis(F)
+    if d is None:
+        return Coset(sg.translation_line(u), np.eye(4))
+    if not math.isfinite(d):
+        raise ValueError(f"distance must be finite, got {d}")
+    return Coset(sg.identity(), translation(float(d) * u))
+
+
+def twist(F: np.ndarray, angle: float | None = None) -> Coset:
+    """TWIST ... F [, angle in rad]: rotation about F's z axis through F's origin."""
+    u = _axis(F)
+    p = np.asarray(F[:3, 3], dtype=float)
+    if angle is None:
+        return Coset(sg.rotation(p, u), np.eye(4))
+    if not math.isfinite(angle):
+        raise ValueError(f"angle must be finite, got {angle}")
+    return Coset(sg.identity(), rotation(u, float(angle), point=p))
+
+
+def free() -> Coset:
+    """MOVE / B: any motion (D, 6 DOF)."""
+    return Coset(sg.whole(), np.eye(4))
+
+
+def identity_link() -> Coset:
+    """A body that stays put: b2a = I."""
+    return Coset(sg.identity(), np.eye(4))

@@ -1,0 +1,358 @@
+"""Hervé's twelve subgroups of the displacement group, as values with geometric data.
+
+A subgroup is its kind plus a unit ``direction`` (axis of R, H, C, T(u), X, Y; normal of
+T(P), G), a ``point`` (on the axis of R, H, C; centre of S) and a ``pitch`` (H, Y; mm/rad),
+all in one frame. Unused data is stored as zeros. Conjugation is the one way to move it.
+
+Every kind is described by three things used throughout the algebra: its rotations (none,
+about one direction, or all of SO(3)), the fixed offset a rotation drags along (an axis
+point, a pitch) and its subspace L of pure translations (0, a line, a plane or all of R^3).
+
+>>> H = cylinder((0, 0, 0), (0, 0, 1))
+>>> H.dim, H.contains(translation((0, 0, 5)))
+(2, True)
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from enum import Enum
+
+import numpy as np
+
+from . import _vec as V
+from ._vec import Mat, Vec
+from .tolerance import DEFAULT_TOL, Tolerance
+from .transforms import ArrayLike, exp, translation
+
+
+class SubgroupKind(Enum):
+    """The twelve kinds; the value is the usual symbol."""
+
+    E = "E"
+    TU = "T(u)"
+    R = "R"
+    H = "H"
+    TP = "T(P)"
+    C = "C"
+    T = "T"
+    G = "G"
+    S = "S"
+    Y = "Y"
+    X = "X"
+    D = "D"
+
+
+K = SubgroupKind
+# (rotation dimension, translation-subspace dimension) per kind; dim = rot + trans except
+# for H, R, C, Y, S where a rotation also moves the origin (still counted once).
+ROT_DIM: dict[SubgroupKind, int] = {
+    K.E: 0, K.TU: 0, K.TP: 0, K.T: 0,
+    K.R: 1, K.H: 1, K.C: 1, K.G: 1, K.Y: 1, K.X: 1,
+    K.S: 3, K.D: 3,
+}
+L_DIM: dict[SubgroupKind, int] = {
+    K.E: 0, K.TU: 1, K.TP: 2, K.T: 3,
+    K.R: 0, K.H: 0, K.C: 1, K.G: 2, K.Y: 2, K.X: 3,
+    K.S: 0, K.D: 3,
+}
+DIM: dict[SubgroupKind, int] = {k: ROT_DIM[k] + L_DIM[k] for k in K}
+HAS_DIRECTION = frozenset({K.TU, K.R, K.H, K.TP, K.C, K.G, K.Y, K.X})
+HAS_POINT = frozenset({K.R, K.H, K.C, K.S})
+HAS_PITCH = frozenset({K.H, K.Y})
+
+Subspace = tuple[int, Vec]
+"""A linear subspace of R^3: (dim, vec), vec = direction of a line or normal of a plane."""
+
+
+def _ro(a: Vec) -> np.ndarray:
+    arr = np.array(a, dtype=float)
+    arr.setflags(write=False)
+    return arr
+
+
+def _fmt(x: float) -> str:
+    s = f"{x:.6g}"
+    return "0" if s in ("-0", "0") else s
+
+
+def _fmtv(v: Vec) -> str:
+    return "(" + ", ".join(_fmt(c) for c in v) + ")"
+
+
+def split(T: np.ndarray) -> tuple[Mat, Vec]:
+    """A 4x4 array as (rotation rows, translation) tuples."""
+    a, b, c, _ = T.tolist()
+    return ((a[0], a[1], a[2]), (b[0], b[1], b[2]), (c[0], c[1], c[2])), (a[3], b[3], c[3])
+
+
+def join(R: Mat, t: Vec) -> np.ndarray:
+    """(rotation rows, translation) as a 4x4 array."""
+    return np.array([[R[0][0], R[0][1], R[0][2], t[0]],
+                     [R[1][0], R[1][1], R[1][2], t[1]],
+                     [R[2][0], R[2][1], R[2][2], t[2]],
+                     [0.0, 0.0, 0.0, 1.0]])
+
+
+def project_onto(L: Subspace, x: Vec) -> Vec:
+    """Orthogonal projection of x onto the subspace L."""
+    d, a = L
+    if d == 0:
+        return V.ZERO
+    if d == 3:
+        return x
+    if d == 1:
+        return V.scale(V.dot(x, a), a)
+    return V.perp(x, a)
+
+
+@dataclass(frozen=True, eq=False)
+class Subgroup:
+    """A displacement subgroup: ``kind`` plus geometric data in one frame."""
+
+    kind: SubgroupKind
+    direction: np.ndarray
+    point: np.ndarray
+    pitch: float = 0.0
+    _u: Vec = field(init=False, repr=False)
+    _c: Vec = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        u = tuple(float(x) for x in np.asarray(self.direction, dtype=float).reshape(-1))
+        c = tuple(float(x) for x in np.asarray(self.point, dtype=float).reshape(-1))
+        if len(u) != 3 or len(c) != 3:
+            raise ValueError("direction and point must be 3-vectors")
+        if not all(math.isfinite(x) for x in u + c) or not math.isfinite(self.pitch):
+            raise ValueError("subgroup data must be finite")
+        if self.kind in HAS_DIRECTION:
+            n = V.norm(u)  # type: ignore[arg-type]
+            if not n > 1e-12:
+                raise ValueError(f"{self.kind.value} needs a non-zero direction")
+            u = (u[0] / n, u[1] / n, u[2] / n)
+        else:
+            u = V.ZERO
+        if self.kind not in HAS_POINT:
+            c = V.ZERO
+        pitch = float(self.pitch) if self.kind in HAS_PITCH else 0.0
+        object.__setattr__(self, "direction", _ro(u))  # type: ignore[arg-type]
+        object.__setattr__(self, "point", _ro(c))  # type: ignore[arg-type]
+        object.__setattr__(self, "pitch", pitch)
+        object.__setattr__(self, "_u", u)
+        object.__setattr__(self, "_c", c)
+
+    @classmethod
+    def _fast(cls, kind: SubgroupKind, u: Vec = V.ZERO, c: Vec = V.ZERO, pitch: float = 0.0) -> Subgroup:
+        """Trusted constructor for the inner loop: u already unit, unused data zero."""
+        self = object.__new__(cls)
+        object.__setattr__(self, "kind", kind)
+        object.__setattr__(self, "direction", _ro(u))
+        object.__setattr__(self, "point", _ro(c))
+        object.__setattr__(self, "pitch", pitch)
+        object.__setattr__(self, "_u", u)
+        object.__setattr__(self, "_c", c)
+        return self
+
+    # -- structure -----------------------------------------------------------------
+    @property
+    def dim(self) -> int:
+        return DIM[self.kind]
+
+    @property
+    def rot_dim(self) -> int:
+        """0: no rotation; 1: rotations about ``direction``; 3: all of SO(3)."""
+        return ROT_DIM[self.kind]
+
+    @property
+    def translations(self) -> Subspace:
+        """L, the subspace of pure translations in the group."""
+        d = L_DIM[self.kind]
+        return (d, self._u if d in (1, 2) else V.ZERO)
+
+    @property
+    def screw_offset(self) -> Vec:
+        """v0 = c x u + p u: the linear part of the unit rotation twist (rot_dim 1)."""
+        return V.axpy(self.pitch, self._u, V.cross(self._c, self._u))
+
+    def __repr__(self) -> str:
+        return f"Subgroup({self.describe()})"
+
+    # -- parameterisation ----------------------------------------------------------
+    def basis(self) -> np.ndarray:
+        """k x 6 twists (v, w) spanning the Lie algebra; k = dim."""
+        u, c, k = self._u, self._c, self.kind
+        rows: list[Sequence[float]] = []
+        if self.rot_dim == 1:
+            rows.append(self.screw_offset + u)
+        elif k is K.S:
+            rows.extend(V.cross(c, e) + e for e in (V.EX, V.EY, V.EZ))
+        elif k is K.D:
+            rows.extend(V.ZERO + e for e in (V.EX, V.EY, V.EZ))
+        d, a = self.translations
+        if d == 1:
+            rows.append(a + V.ZERO)
+        elif d == 2:
+            e1 = V.any_perp(a)
+            rows.extend((e1 + V.ZERO, V.cross(a, e1) + V.ZERO))
+        elif d == 3:
+            rows.extend(e + V.ZERO for e in (V.EX, V.EY, V.EZ))
+        return np.array(rows, dtype=float).reshape(len(rows), 6)
+
+    def element(self, params: ArrayLike) -> np.ndarray:
+        """exp(params @ basis()): the member with these Lie-algebra coordinates."""
+        x = np.asarray(params, dtype=float).reshape(-1)
+        if x.shape != (self.dim,):
+            raise ValueError(f"{self.kind.value} takes {self.dim} parameters, got {x.shape[0]}")
+        if self.dim == 0:
+            return np.eye(4)
+        return exp(x @ self.basis())
+
+    # -- membership and projection ---------------------------------------------------
+    def _project(self, R: Mat, t: Vec) -> tuple[Mat, Vec]:
+        """Nearest member: nearest allowed rotation (Frobenius), then nearest translation."""
+        rd = self.rot_dim
+        u, c = self._u, self._c
+        if rd == 0:
+            Rm: Mat = V.IDENTITY
+            off = V.ZERO
+        elif rd == 1:
+            th = V.angle_about(R, u)
+            Rm = V.rot(u, th)
+            off = V.sub(c, V.matvec(Rm, c))  # (I - R) c, perpendicular to u
+            if self.pitch != 0.0:
+                if L_DIM[self.kind] != 3:
+                    # The angle is only known mod 2 pi; the axial travel picks the turn.
+                    th += V.TWO_PI * round((V.dot(t, u) / self.pitch - th) / V.TWO_PI)
+                off = V.axpy(self.pitch * th, u, off)
+        else:
+            Rm = R
+            off = V.sub(c, V.matvec(R, c))
+        tm = V.add(off, project_onto(self.translations, V.sub(t, off)))
+        return Rm, tm
+
+    def project(self, T: np.ndarray) -> np.ndarray:
+        """The member nearest T: rotation first, then translation (see ``_project``)."""
+        R, t = split(T)
+        return join(*self._project(R, t))
+
+    def _contains(self, R: Mat, t: Vec, tol: Tolerance) -> bool:
+        Rm, tm = self._project(R, t)
+        return V.norm(V.sub(t, tm)) <= tol.linear and V.angle_between(R, Rm) <= tol.angular
+
+    def contains(self, T: np.ndarray, tol: Tolerance = DEFAULT_TOL) -> bool:
+        """T is a member within tol (its nearest member is that close)."""
+        return self._contains(*split(T), tol)
+
+    # -- moving it ---------------------------------------------------------------------
+    def _conjugate(self, R: Mat, t: Vec) -> Subgroup:
+        u = V.matvec(R, self._u) if self.kind in HAS_DIRECTION else V.ZERO
+        c = V.add(V.matvec(R, self._c), t) if self.kind in HAS_POINT else V.ZERO
+        return Subgroup._fast(self.kind, u, c, self.pitch)
+
+    def conjugate(self, g: np.ndarray) -> Subgroup:
+        """g H g^-1: the same subgroup moved by g (its data expressed after g)."""
+        if self.kind is K.E or self.kind is K.D or self.kind is K.T:
+            return self
+        return self._conjugate(*split(g))
+
+    # -- comparisons ---------------------------------------------------------------------
+    def includes(self, other: Subgroup, tol: Tolerance = DEFAULT_TOL) -> bool:
+        """other is a subgroup of self (identity components)."""
+        from ._structure import intersect_subgroups
+
+        return intersect_subgroups(self, other, tol).dim == other.dim
+
+    def same_as(self, other: Subgroup, tol: Tolerance = DEFAULT_TOL) -> bool:
+        """self and other are the same set."""
+        return self.dim == other.dim and self.includes(other, tol)
+
+    def describe(self) -> str:
+        """Plain English, e.g. 'rotation about the line through (50, 50, 0) along (0, 0, 1)'."""
+        u, c, k = _fmtv(self._u), _fmtv(self._c), self.kind
+        line = f"the line through {c} along {u}"
+        return {
+            K.E: "no motion",
+            K.TU: f"translation along {u}",
+            K.R: f"rotation about {line}",
+            K.H: f"screw motion about {line}, pitch {_fmt(self.pitch)} mm/rad",
+            K.TP: f"translation in the plane normal to {u}",
+            K.C: f"rotation about and translation along {line}",
+            K.T: "any translation",
+            K.G: f"planar motion: translation perpendicular to {u} and rotation about any axis along it",
+            K.S: f"rotation about the point {c}",
+            K.Y: (f"translation perpendicular to {u} and screw motion along it, "
+                  f"pitch {_fmt(self.pitch)} mm/rad"),
+            K.X: f"any translation and rotation about any axis along {u}",
+            K.D: "any motion",
+        }[k]
+
+
+# -- constructors ---------------------------------------------------------------------------
+_Z = (0.0, 0.0, 0.0)
+
+
+def identity() -> Subgroup:
+    """E = {I}."""
+    return Subgroup(K.E, _Z, _Z)
+
+
+def translation_line(u: ArrayLike) -> Subgroup:
+    """T(u): translations along u."""
+    return Subgroup(K.TU, np.asarray(u, dtype=float), _Z)
+
+
+def rotation(point: ArrayLike, u: ArrayLike) -> Subgroup:
+    """R(N, u): rotations about the line through point along u."""
+    return Subgroup(K.R, np.asarray(u, dtype=float), np.asarray(point, dtype=float))
+
+
+def screw(point: ArrayLike, u: ArrayLike, pitch: float) -> Subgroup:
+    """H(N, u, p): rotation by t about the line with translation p t along u."""
+    return Subgroup(K.H, np.asarray(u, dtype=float), np.asarray(point, dtype=float), float(pitch))
+
+
+def translation_plane(normal: ArrayLike) -> Subgroup:
+    """T(P): translations perpendicular to normal."""
+    return Subgroup(K.TP, np.asarray(normal, dtype=float), _Z)
+
+
+def cylinder(point: ArrayLike, u: ArrayLike) -> Subgroup:
+    """C(N, u): rotation about and translation along the line through point along u."""
+    return Subgroup(K.C, np.asarray(u, dtype=float), np.asarray(point, dtype=float))
+
+
+def translation_space() -> Subgroup:
+    """T: all translations."""
+    return Subgroup(K.T, _Z, _Z)
+
+
+def planar(normal: ArrayLike) -> Subgroup:
+    """G(u): translations perpendicular to u and rotations about any axis along u."""
+    return Subgroup(K.G, np.asarray(normal, dtype=float), _Z)
+
+
+def sphere(centre: ArrayLike) -> Subgroup:
+    """S(N): rotations about the point centre."""
+    return Subgroup(K.S, _Z, np.asarray(centre, dtype=float))
+
+
+def translating_screw(u: ArrayLike, pitch: float) -> Subgroup:
+    """Y(u, p): translations perpendicular to u combined with screws of pitch p along u."""
+    return Subgroup(K.Y, np.asarray(u, dtype=float), _Z, float(pitch))
+
+
+def schoenflies(u: ArrayLike) -> Subgroup:
+    """X(u): all translations and rotations about any axis along u."""
+    return Subgroup(K.X, np.asarray(u, dtype=float), _Z)
+
+
+def whole() -> Subgroup:
+    """D: every displacement."""
+    return Subgroup(K.D, _Z, _Z)
+
+
+__all__ = [
+    "SubgroupKind", "Subgroup", "DIM", "identity", "translation_line", "rotation", "screw",
+    "translation_plane", "cylinder", "translation_space", "planar", "sphere",
+    "translating_screw", "schoenflies", "whole",
+]

@@ -1,0 +1,189 @@
+"""Rigid transforms as 4x4 float64 arrays, column-vector convention (``A2B @ x``).
+
+Names say the direction: ``compose(A2B, B2C) -> A2C``. Twists are 6-vectors ``(v, w)``,
+linear part first. Functions are pure; only :func:`check_transform` validates, once, at
+the boundary.
+
+>>> T = rotation((0, 0, 1), 0.5, point=(1, 0, 0))
+>>> bool(np.allclose(exp(log(T)), T))
+True
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+ArrayLike = Sequence[float] | np.ndarray
+
+_HALF_TURN_X = np.diag([1.0, -1.0, -1.0, 1.0])
+
+
+def identity() -> np.ndarray:
+    """The identity transform."""
+    return np.eye(4)
+
+
+def make(R: np.ndarray, p: ArrayLike) -> np.ndarray:
+    """The transform with rotation R (3x3) and translation p."""
+    T = np.eye(4)
+    T[:3, :3] = R
+    T[:3, 3] = p
+    return T
+
+
+def translation(v: ArrayLike) -> np.ndarray:
+    """Pure translation by v."""
+    T = np.eye(4)
+    T[:3, 3] = v
+    return T
+
+
+def skew(w: ArrayLike) -> np.ndarray:
+    """The 3x3 matrix [w]x with [w]x @ y = w x y."""
+    x, y, z = (float(c) for c in w)
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def rotation_matrix(axis: ArrayLike, angle: float) -> np.ndarray:
+    """3x3 rotation by ``angle`` (rad, right-hand rule) about ``axis`` (normalised here)."""
+    x, y, z = (float(c) for c in axis)
+    n = math.sqrt(x * x + y * y + z * z)
+    if not n > 0.0:
+        raise ValueError("rotation axis must be a non-zero vector")
+    x, y, z = x / n, y / n, z / n
+    c, s = math.cos(angle), math.sin(angle)
+    k = 1.0 - c
+    return np.array([
+        [c + k * x * x, k * x * y - s * z, k * x * z + s * y],
+        [k * x * y + s * z, c + k * y * y, k * y * z - s * x],
+        [k * x * z - s * y, k * y * z + s * x, c + k * z * z],
+    ])
+
+
+def rotation(axis: ArrayLike, angle: float, point: ArrayLike | None = None) -> np.ndarray:
+    """Rotation by ``angle`` about the line through ``point`` (default origin) along ``axis``."""
+    R = rotation_matrix(axis, angle)
+    T = np.eye(4)
+    T[:3, :3] = R
+    if point is not None:
+        c = np.asarray(point, dtype=float)
+        T[:3, 3] = c - R @ c
+    return T
+
+
+def half_turn_x() -> np.ndarray:
+    """Rotation by pi about x: the frame change that opposes two z axes."""
+    return _HALF_TURN_X.copy()
+
+
+def inverse(T: np.ndarray) -> np.ndarray:
+    """Inverse of a rigid transform (closed form, no general matrix inverse)."""
+    Ti = np.empty((4, 4))
+    Rt = T[:3, :3].T
+    Ti[:3, :3] = Rt
+    Ti[:3, 3] = -(Rt @ T[:3, 3])
+    Ti[3] = (0.0, 0.0, 0.0, 1.0)
+    return Ti
+
+
+def compose(A2B: np.ndarray, B2C: np.ndarray) -> np.ndarray:
+    """A2C from A2B and B2C, i.e. ``B2C @ A2B``."""
+    return B2C @ A2B
+
+
+def _so3_exp(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """R = exp([w]x) and V, the matrix with p = V v in the SE(3) exponential."""
+    t = float(np.linalg.norm(w))
+    W = skew(w)
+    W2 = W @ W
+    if t < 1e-6:
+        a, b, c = 1.0 - t * t / 6.0, 0.5 - t * t / 24.0, 1.0 / 6.0 - t * t / 120.0
+    else:
+        a, b, c = math.sin(t) / t, (1.0 - math.cos(t)) / (t * t), (t - math.sin(t)) / (t ** 3)
+    R = np.eye(3) + a * W + b * W2
+    V = np.eye(3) + b * W + c * W2
+    return R, V
+
+
+def exp(xi: ArrayLike) -> np.ndarray:
+    """The transform exp(xi) of a twist xi = (v, w)."""
+    x = np.asarray(xi, dtype=float)
+    if x.shape != (6,):
+        raise ValueError(f"a twist is a 6-vector (v, w), got shape {x.shape}")
+    R, V = _so3_exp(x[3:])
+    return make(R, V @ x[:3])
+
+
+def rotation_log(R: np.ndarray) -> np.ndarray:
+    """The rotation vector w (|w| in [0, pi]) with exp([w]x) = R."""
+    vee = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    s2 = float(np.linalg.norm(vee))          # 2 sin t
+    c = 0.5 * (float(np.trace(R)) - 1.0)     # cos t
+    t = math.atan2(0.5 * s2, c)
+    if t < 1e-6:
+        return 0.5 * vee * (1.0 + t * t / 6.0)
+    if t < math.pi - 1e-4:
+        return vee * (t / s2)
+    # Near a half turn sin t vanishes: read the axis from the symmetric part instead.
+    S = 0.5 * (R + R.T) - c * np.eye(3)      # = (1 - cos t) u u^T
+    i = int(np.argmax(np.diag(S)))
+    u = S[i] / math.sqrt(max(S[i, i], 1e-300))
+    u /= np.linalg.norm(u)
+    if float(u @ vee) < 0.0:
+        u = -u
+    return u * t
+
+
+def log(T: np.ndarray) -> np.ndarray:
+    """The twist xi = (v, w) with exp(xi) = T, rotation angle in [0, pi]."""
+    w = rotation_log(T[:3, :3])
+    t = float(np.linalg.norm(w))
+    W = skew(w)
+    if t < 1e-6:
+        k = 1.0 / 12.0 + t * t / 720.0
+    else:
+        # 1/t^2 - (1 + cos t) / (2 t sin t), written with cot(t/2) so it stays finite at pi
+        k = 1.0 / (t * t) - math.cos(0.5 * t) / (2.0 * t * math.sin(0.5 * t))
+    Vinv = np.eye(3) - 0.5 * W + k * (W @ W)
+    return np.concatenate([Vinv @ T[:3, 3], w])
+
+
+def adjoint(T: np.ndarray) -> np.ndarray:
+    """The 6x6 adjoint acting on twists (v, w): Ad_T xi = log-twist of T exp(xi) T^-1."""
+    R = T[:3, :3]
+    A = np.zeros((6, 6))
+    A[:3, :3] = R
+    A[3:, 3:] = R
+    A[:3, 3:] = skew(T[:3, 3]) @ R
+    return A
+
+
+def distance(T1: np.ndarray, T2: np.ndarray) -> tuple[float, float]:
+    """(linear, angular): distance of the origins in mm and angle of R1^T R2 in rad."""
+    lin = float(np.linalg.norm(T1[:3, 3] - T2[:3, 3]))
+    Rr = T1[:3, :3].T @ T2[:3, :3]
+    vee = (Rr[2, 1] - Rr[1, 2], Rr[0, 2] - Rr[2, 0], Rr[1, 0] - Rr[0, 1])
+    s = 0.5 * math.sqrt(vee[0] ** 2 + vee[1] ** 2 + vee[2] ** 2)
+    return lin, math.atan2(s, 0.5 * (float(np.trace(Rr)) - 1.0))
+
+
+def check_transform(T: object, name: str = "transform", tol: float = 1e-6) -> np.ndarray:
+    """``T`` as a float64 4x4 rigid transform, or ValueError saying what is wrong."""
+    try:
+        A = np.asarray(T, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} is not numeric: {exc}") from None
+    if A.shape != (4, 4):
+        raise ValueError(f"{name} must be 4x4, got shape {A.shape}")
+    if not np.all(np.isfinite(A)):
+        raise ValueError(f"{name} has non-finite entries")
+    if np.max(np.abs(A[3] - (0.0, 0.0, 0.0, 1.0))) > tol:
+        raise ValueError(f"{name} bottom row must be (0, 0, 0, 1), got {A[3].tolist()}")
+    R = A[:3, :3]
+    if np.max(np.abs(R.T @ R - np.eye(3))) > tol:
+        raise ValueError(f"{name} rotation part is not orthonormal")
+    if np.linalg.det(R) < 0.0:
+        raise ValueError(f"{name} rotation part is a reflection (det < 0)")
+    return A
