@@ -1,0 +1,256 @@
+"""The paper's solution rule: the intersection of two cosets H1 a1 ∩ H2 a2.
+
+With d = a2 a1^-1, a common member is x = h1 a1 with h1 = h2 d (h1 in H1, h2 in H2). The
+rotation part is solved first (each group's rotations are none, about one direction, or
+all of SO(3)), then the translation part, which is linear except for the cosine and sine of
+an angle the rotations left free, and a screw's travel, linear in its angle. What no
+choice removes is the violation. The result is (H1 ∩ H2) x, or empty.
+
+>>> from .relations import against_faces, fits
+>>> import numpy as np
+>>> r = intersect(against_faces(np.eye(4), np.eye(4)), against_faces(np.eye(4), np.eye(4)))
+>>> r.consistent, r.redundant, r.conditions
+(True, True, 3)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from . import _vec as V
+from ._structure import decompose, intersect_subgroups, residual, sub_sum
+from ._vec import Mat, Vec
+from .cosets import Coset
+from .subgroups import Subgroup, SubgroupKind, Subspace, join, split
+from .tolerance import DEFAULT_TOL, Tolerance
+
+K = SubgroupKind
+
+
+@dataclass(frozen=True, eq=False)
+class Intersection:
+    """Outcome of intersecting two cosets.
+
+    ``conditions`` = 6 - dim(H1 H2), the scalar conditions the pair imposes on the
+    representatives; ``violation_linear`` (mm) and ``violation_angular`` (rad) are the
+    remainders no choice of members removes, ``violation`` the larger of the two;
+    ``consistent`` = both within tolerance (then ``coset`` is the intersection, else None);
+    ``redundant`` = consistent and one coset contains the other (nothing new is learnt).
+    """
+
+    coset: Coset | None
+    conditions: int
+    violation: float
+    consistent: bool
+    redundant: bool
+    violation_linear: float = 0.0
+    violation_angular: float = 0.0
+
+    @property
+    def empty(self) -> bool:
+        return self.coset is None
+
+
+def intersect(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Intersection:
+    """c1 ∩ c2, with the count of conditions it imposes and how far they are from holding.
+
+    The representative is ``h1 @ c1.rep`` for the h1 found: where an angle is free it is
+    taken as 0 (h1's rotation part the identity when possible), and the translation the
+    least one in H1's translation subspace; so when c1 ⊆ c2 the result keeps c1's rep.
+    """
+    H1, H2 = c1.group, c2.group
+    Kg = intersect_subgroups(H1, H2, tol)
+    conditions = 6 - (H1.dim + H2.dim - Kg.dim)
+    R1, t1 = split(c1.rep)
+    R2, t2 = split(c2.rep)
+    Rd = V.matmul(R2, V.transpose(R1))
+    td = V.sub(t2, V.matvec(Rd, t1))
+    r, t, ang, lin = solve(H1, H2, Rd, td, tol)
+    ok = ang <= tol.angular and lin <= tol.linear
+    coset = None
+    if ok:
+        coset = Coset(Kg, join(V.matmul(r, R1), V.add(V.matvec(r, t1), t)))
+    return Intersection(
+        coset=coset,
+        conditions=conditions,
+        violation=max(lin, ang),
+        consistent=ok,
+        redundant=ok and Kg.dim in (H1.dim, H2.dim),
+        violation_linear=lin,
+        violation_angular=ang,
+    )
+
+
+# -- the solver -----------------------------------------------------------------------------
+def _offset(H: Subgroup, r: Mat, th: float) -> Vec:
+    """The translation a member of H with rotation r (angle th) must have, mod H's L."""
+    c = H._c
+    off = V.sub(c, V.matvec(r, c))
+    return V.axpy(H.pitch * th, H._u, off) if H.pitch != 0.0 else off
+
+
+def solve(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tuple[Mat, Vec, float, float]:
+    """h1 = (r, t) in H1 with h1 d^-1 in H2 as nearly as possible; (r, t, angular, linear)."""
+    k1, k2 = H1.rot_dim, H2.rot_dim
+    u1, u2 = H1._u, H2._u
+    if k1 == 3 and k2 == 3:
+        return _two_full(H1, H2, Rd, td, tol)
+    th1 = th2 = 0.0
+    ang = 0.0
+    if k1 == 0 and k2 == 0:
+        r1 = r2 = V.IDENTITY
+        ang = V.angle(Rd)
+    elif k1 == 0:
+        r1 = V.IDENTITY
+        if k2 == 3:
+            r2 = V.transpose(Rd)
+        else:
+            th2 = V.angle_about(V.transpose(Rd), u2)
+            r2 = V.rot(u2, th2)
+            ang = V.angle(V.matmul(r2, Rd))
+    elif k2 == 0:
+        r2 = V.IDENTITY
+        if k1 == 3:
+            r1 = Rd
+        else:
+            th1 = V.angle_about(Rd, u1)
+            r1 = V.rot(u1, th1)
+            ang = V.angle_between(r1, Rd)
+    elif k1 == 1 and k2 == 1 and not V.parallel(u1, u2, tol.angular):
+        # Rd = rot(u2, -b) rot(u1, a): rot(u2, -b) must carry u1 to Rd u1.
+        th2 = -V.signed_angle(u1, V.matvec(Rd, u1), u2)
+        r2 = V.rot(u2, th2)
+        M = V.matmul(r2, Rd)
+        th1 = V.angle_about(M, u1)
+        r1 = V.rot(u1, th1)
+        ang = V.angle_between(r1, M)
+    else:
+        r1, th1, r2, th2, ang = _family(H1, H2, Rd, td, tol)
+    L1, L2 = H1.translations, H2.translations
+    Ls = sub_sum(L1, L2, tol)
+    off1 = _offset(H1, r1, th1)
+    off2 = _offset(H2, r2, th2)
+    e = V.add(V.sub(V.matvec(r2, td), off1), off2)
+    e, off1 = _best_turns(H1, H2, Ls, e, off1, tol)
+    l1, rem = decompose(L1, L2, e, tol)
+    return r1, V.add(off1, l1), ang, V.norm(rem)
+
+
+def _family(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tuple[Mat, float, Mat, float, float]:
+    """Rotations about one direction u on both sides: one angle is free; fix it.
+
+    The translation condition reads y + rot(u, t) x + q t u ∈ L1 + L2; L1 + L2 is one of
+    0, span u, u-perp, R^3, so the u part (linear in t) and the perpendicular part (a
+    rotated vector) separate and each is solved in closed form.
+    """
+    k1, k2 = H1.rot_dim, H2.rot_dim
+    c1, c2, p1, p2 = H1._c, H2._c, H1.pitch, H2.pitch
+    ang = 0.0
+    phi = 0.0
+    if k1 == 1 and k2 == 1:  # parallel axes: rot(u, a) = rot(u, a - phi) Rd
+        u = H1._u
+        # (a screw's pitch does not depend on the sense of its axis, so p2 is kept)
+        phi = V.angle_about(Rd, u)
+        ang = V.angle_between(V.rot(u, phi), Rd)
+        M = V.rot(u, -phi)
+        x = V.add(V.matvec(M, V.sub(td, c2)), c1)
+        y = V.axpy(-p2 * phi, u, V.sub(c2, c1))
+        q = p2 - p1
+    elif k1 == 1:  # H2 = S or D: r1 = rot(u, a) free, r2 = r1 Rd^T
+        u = H1._u
+        x = V.add(V.tmatvec(Rd, V.sub(td, c2)), c1)
+        y = V.sub(c2, c1)
+        q = -p1
+    else:  # H1 = S or D: r2 = rot(u, b) free, r1 = r2 Rd
+        u = H2._u
+        x = V.sub(V.add(td, V.matvec(Rd, c1)), c2)
+        y = V.sub(c2, c1)
+        q = p2
+    Ls = sub_sum(H1.translations, H2.translations, tol)
+    u_active = Ls[0] in (0, 2)   # u not in L1 + L2
+    perp_active = Ls[0] in (0, 1)  # u-perp not in L1 + L2
+    # The perpendicular part fixes t mod 2 pi; then the screws' turns (_best_turns) fit
+    # the u part. Only if it leaves t free does the u part fix t, as a real number.
+    t: float | None = None
+    if perp_active:
+        xp = V.perp(x, u)
+        if V.norm(xp) > tol.linear:
+            t = V.signed_angle(xp, V.scale(-1.0, V.perp(y, u)), u)
+    if t is None and u_active and abs(q) > tol.linear:
+        t = -(V.dot(y, u) + V.dot(x, u)) / q
+    if t is None:
+        t = 0.0
+    if k1 == 1 and k2 == 1:
+        s2 = 1.0 if V.dot(u, H2._u) > 0.0 else -1.0
+        return V.rot(u, t), t, V.rot(u, t - phi), s2 * (t - phi), ang
+    if k1 == 1:
+        r1 = V.rot(u, t)
+        return r1, t, V.matmul(r1, V.transpose(Rd)), 0.0, ang
+    r2 = V.rot(u, t)
+    return V.matmul(r2, Rd), 0.0, r2, t, ang
+
+
+def _best_turns(H1: Subgroup, H2: Subgroup, Ls: Subspace, e: Vec, off1: Vec,
+                tol: Tolerance) -> tuple[Vec, Vec]:
+    """A screw's angle is known mod 2 pi from its rotation: pick the turns that fit best.
+
+    Shifting H1's angle by 2 pi k moves e by -2 pi k p1 u1, H2's by +2 pi k p2 u2; only the
+    part outside L1 + L2 matters. (For screws the intersection can be a discrete family
+    of cosets of the identity component; this returns the one nearest the principal turn.)
+    """
+    g1 = V.scale(-V.TWO_PI * H1.pitch, H1._u) if H1.pitch != 0.0 else None
+    g2 = V.scale(V.TWO_PI * H2.pitch, H2._u) if H2.pitch != 0.0 else None
+    if g1 is None and g2 is None:
+        return e, off1
+    a = residual(Ls, e)
+    if V.norm(a) <= tol.linear:
+        return e, off1
+    gq1 = residual(Ls, g1) if g1 is not None else V.ZERO
+    gq2 = residual(Ls, g2) if g2 is not None else V.ZERO
+    n1, n2 = V.dot(gq1, gq1), V.dot(gq2, gq2)
+    small = tol.linear ** 2
+    k1 = k2 = 0
+    if n1 > small and n2 > small:
+        g12 = V.dot(gq1, gq2)
+        det = n1 * n2 - g12 * g12
+        if det > 1e-12 * n1 * n2:  # independent: the continuous fit rounds to the exact turns
+            b1, b2 = -V.dot(a, gq1), -V.dot(a, gq2)
+            k1 = round((n2 * b1 - g12 * b2) / det)
+            k2 = round((n1 * b2 - g12 * b1) / det)
+        else:  # both along one line: a short search over H1's turns
+            best = V.norm(a)
+            for j in range(-8, 9):
+                aj = V.axpy(float(j), gq1, a)
+                m = round(-V.dot(aj, gq2) / n2)
+                nj = V.norm(V.axpy(float(m), gq2, aj))
+                if nj < best - tol.linear:
+                    best, k1, k2 = nj, j, m
+    elif n1 > small:
+        k1 = round(-V.dot(a, gq1) / n1)
+    elif n2 > small:
+        k2 = round(-V.dot(a, gq2) / n2)
+    if k1 and g1 is not None:
+        e = V.axpy(float(k1), g1, e)
+        off1 = V.axpy(-float(k1), g1, off1)  # off1 holds +p1 th1 u1, g1 = -2 pi p1 u1
+    if k2 and g2 is not None:
+        e = V.axpy(float(k2), g2, e)
+    return e, off1
+
+
+def _two_full(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tuple[Mat, Vec, float, float]:
+    """Both groups contain all rotations (S or D)."""
+    if H2.kind is K.D:
+        return V.IDENTITY, V.ZERO, 0.0, 0.0
+    if H1.kind is K.D:
+        return Rd, td, 0.0, 0.0
+    # S(c1) ∩ S(c2) d: h1 fixes c1 and carries q = d^-1 c2 to c2.
+    c1, c2 = H1._c, H2._c
+    a = V.sub(V.tmatvec(Rd, V.sub(c2, td)), c1)
+    b = V.sub(c2, c1)
+    na, nb = V.norm(a), V.norm(b)
+    if nb <= tol.linear or na <= tol.linear:
+        r = V.IDENTITY
+        lin = max(na, nb)
+    else:
+        r = V.min_rotation(a, b)
+        lin = abs(na - nb)
+    return r, V.sub(c1, V.matvec(r, c1)), 0.0, lin
