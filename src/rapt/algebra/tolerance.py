@@ -11,8 +11,8 @@ class Tolerance:
     Every decision of the algebra (parallel, coincident, consistent, member) compares
     against one of these two numbers, so a caller controls all of them in one place.
 
-    >>> Tolerance().scaled(1000.0).linear
-    1e-06
+    >>> Tolerance().scaled(1000.0).angular
+    1e-09
     """
 
     linear: float = 1e-9
