@@ -49,15 +49,21 @@ class _Builder:
         return True
 
     def collect(self) -> None:
+        # Names first, in source order (so a duplicate is the later one), then
+        # the bodies, whose features may use points defined further down.
+        unique: list[A.BodyDecl] = []
         for s in self.program.statements:
             if isinstance(s, A.GeometryDef):
                 if self.declare(s.name, s.kind.value.lower()):
                     self.geometry[s.name.text] = s
             elif isinstance(s, A.BodyDecl):
                 if self.declare(s.name, "body"):
-                    self.model.bodies[s.name.text] = self.body(s)
-                else:
-                    self.body(s)  # still check its features
+                    unique.append(s)
+        for s in self.program.statements:
+            if isinstance(s, A.BodyDecl):
+                body = self.body(s)  # a duplicate's features are still checked
+                if any(s is u for u in unique):
+                    self.model.bodies[s.name.text] = body
 
     def resolve(self, v: A.Vec, what: str) -> np.ndarray | None:
         """The three numbers of a point or vector, or None (reported)."""

@@ -1,0 +1,60 @@
+"""The feature frame rule (model/frames.py)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rapt.model.frames import default_x, feature2body, refdir_parallel
+
+vectors = st.tuples(*[st.floats(-100, 100, allow_nan=False)] * 3).filter(lambda v: np.linalg.norm(v) > 1e-3)
+
+
+def assert_rigid(T: np.ndarray) -> None:
+    R = T[:3, :3]
+    np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-12)
+    assert np.linalg.det(R) == pytest.approx(1.0)
+    np.testing.assert_array_equal(T[3], [0, 0, 0, 1])
+
+
+@settings(max_examples=100, deadline=None)
+@given(vectors, vectors, vectors)
+def test_frame_is_rigid_with_z_along_the_direction_and_x_from_refdir(p, d, r) -> None:  # type: ignore[no-untyped-def]
+    T = feature2body(p, d)
+    assert_rigid(T)
+    np.testing.assert_allclose(T[:3, 3], p)
+    np.testing.assert_allclose(T[:3, 2], np.array(d) / np.linalg.norm(d), atol=1e-12)
+    if not refdir_parallel(r, d):
+        T = feature2body(p, d, r)
+        assert_rigid(T)
+        z = T[:3, 2]
+        rp = np.array(r) - (np.array(r) @ z) * z
+        np.testing.assert_allclose(T[:3, 0], rp / np.linalg.norm(rp), atol=1e-9)
+        np.testing.assert_allclose(T[:3, 1], np.cross(T[:3, 2], T[:3, 0]), atol=1e-12)
+
+
+@pytest.mark.parametrize("z, x", [
+    ((0, 0, 1), (1, 0, 0)),
+    ((0, 0, -1), (1, 0, 0)),
+    ((0, 1, 0), (1, 0, 0)),
+    ((1, 0, 0), (0, 1, 0)),          # |z.x| >= 0.9: project (0,1,0)
+    ((-1, 0, 0), (0, 1, 0)),
+    ((0.6, 0.8, 0), (0.64, -0.48, 0)),   # |z.x| < 0.9: (1,0,0) minus its z part, normalised
+])
+def test_default_x_rule(z: tuple[float, ...], x: tuple[float, ...]) -> None:
+    got = default_x(np.array(z, dtype=float))
+    want = np.array(x) / np.linalg.norm(x)
+    np.testing.assert_allclose(got, want, atol=1e-12)
+
+
+def test_vertex_frame_has_the_body_axes() -> None:
+    T = feature2body((1, 2, 3), None)
+    np.testing.assert_allclose(T, [[1, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3], [0, 0, 0, 1]])
+
+
+def test_degenerate_input_is_a_value_error() -> None:
+    with pytest.raises(ValueError):
+        feature2body((0, 0, 0), (0, 0, 0))
+    with pytest.raises(ValueError):
+        feature2body((0, 0, 0), (0, 0, 1), (0, 0, -3))
