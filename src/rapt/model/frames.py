@@ -11,9 +11,8 @@ A VERTEX frame has the body's axes.
 """
 from __future__ import annotations
 
-from typing import Sequence
-
 import numpy as np
+from numpy.typing import ArrayLike
 
 # A vector this short is "zero": user input is in mm, so 1e-12 is far below any
 # meaningful size while staying clear of float noise.
@@ -23,11 +22,11 @@ ZERO_NORM = 1e-12
 PARALLEL_TOL = 1e-9
 
 
-def is_zero(v: Sequence[float]) -> bool:
+def is_zero(v: ArrayLike) -> bool:
     return float(np.linalg.norm(np.asarray(v, dtype=float))) < ZERO_NORM
 
 
-def unit(v: Sequence[float]) -> np.ndarray:
+def unit(v: ArrayLike) -> np.ndarray:
     a = np.asarray(v, dtype=float)
     n = float(np.linalg.norm(a))
     if n < ZERO_NORM:
@@ -35,12 +34,12 @@ def unit(v: Sequence[float]) -> np.ndarray:
     return a / n
 
 
-def perpendicular_part(v: Sequence[float], z: np.ndarray) -> np.ndarray:
+def perpendicular_part(v: ArrayLike, z: np.ndarray) -> np.ndarray:
     a = np.asarray(v, dtype=float)
     return a - float(a @ z) * z
 
 
-def refdir_parallel(refdir: Sequence[float], z: Sequence[float]) -> bool:
+def refdir_parallel(refdir: ArrayLike, z: ArrayLike) -> bool:
     """True if REFDIR has (almost) no part perpendicular to z, so it fixes no x axis."""
     zu = unit(z)
     r = np.asarray(refdir, dtype=float)
@@ -53,8 +52,8 @@ def default_x(z: np.ndarray) -> np.ndarray:
     return unit(perpendicular_part(seed, z))
 
 
-def feature2body(point: Sequence[float], direction: Sequence[float] | None,
-                 refdir: Sequence[float] | None = None) -> np.ndarray:
+def feature2body(point: ArrayLike, direction: ArrayLike | None,
+                 refdir: ArrayLike | None = None) -> np.ndarray:
     """The frame of a feature in its body; `direction` None gives the body's axes.
 
     Raises ValueError on a zero direction or a REFDIR parallel to it (callers

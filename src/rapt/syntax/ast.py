@@ -168,7 +168,7 @@ def strip_positions(node: object) -> object:
             value = getattr(node, f.name)
             changes[f.name] = "" if f.name == "text" and isinstance(value, str) and not isinstance(node, Name) \
                 else strip_positions(value)
-        return dataclasses.replace(node, **changes)  # type: ignore[arg-type]
+        return dataclasses.replace(node, **changes)
     return node
 
 

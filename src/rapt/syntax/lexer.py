@@ -39,7 +39,7 @@ class Token:
         if self.kind is Tok.END:
             return "the end of the statement"
         if self.kind in (Tok.COMMA, Tok.SLASH, Tok.EQUALS):
-            return self.kind.value
+            return str(self.kind.value)
         return self.value
 
 

@@ -322,6 +322,9 @@ class _OpenBody:
         self.header = header
         self.text = text
         self.features: list[A.FeatureDecl] = []
+        # Set once a statement that belongs outside was found in the block and
+        # reported: the block then closes quietly, so one mistake gives one error.
+        self.interrupted = False
 
     def close(self, end: Span | None) -> A.BodyDecl:
         last = end or (self.features[-1].span if self.features else self.header)
@@ -353,7 +356,8 @@ def parse(source: str, diags: Diagnostics) -> A.Program:
                 node = p.definition()
                 if isinstance(node, A.Name):
                     if body is not None:
-                        diags.error(Code.NESTED_BODY, node.span, body=node.text, outer=body.name.text)
+                        if not body.interrupted:
+                            diags.error(Code.NESTED_BODY, node.span, body=node.text, outer=body.name.text)
                         out.append(body.close(None))
                     body = _OpenBody(node, stmt.span, stmt.text)
                 elif isinstance(node, A.FeatureDecl):
@@ -390,10 +394,9 @@ def parse(source: str, diags: Diagnostics) -> A.Program:
             if head not in ALL_HEADS:
                 raise p.fail(first.span, "", Code.UNKNOWN_STATEMENT, word=head,
                              hint=did_you_mean(head, ALL_HEADS + DEFINITION_WORDS))
-            if body is not None:
+            if body is not None and not body.interrupted:
                 diags.error(Code.STATEMENT_IN_BODY, first.span, statement=head)
-                out.append(body.close(None))
-                body = None
+                body.interrupted = True
             p.advance()
             if head in RELATION_HEADS:
                 out.append(p.relation(first))
@@ -405,6 +408,7 @@ def parse(source: str, diags: Diagnostics) -> A.Program:
             continue
 
     if body is not None:
-        diags.error(Code.UNCLOSED_BODY, body.name.span, body=body.name.text)
+        if not body.interrupted:
+            diags.error(Code.UNCLOSED_BODY, body.name.span, body=body.name.text)
         out.append(body.close(None))
     return A.Program(tuple(out), fini, Span(1, 1, last.end_line, last.end_column))

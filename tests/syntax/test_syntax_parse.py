@@ -1,0 +1,93 @@
+"""Targeted parser behaviour: the paper's forms, spans, recovery, FINI."""
+from __future__ import annotations
+
+from rapt.diagnostics import Diagnostics, Span
+from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
+from rapt.syntax import ast as A
+from rapt.syntax import parse
+
+
+def parse_ok(source: str) -> A.Program:
+    diags = Diagnostics(source=source)
+    program = parse(source, diags)
+    assert [d.message for d in diags] == []
+    return program
+
+
+def codes(source: str) -> list[tuple[int, int, str]]:
+    diags = Diagnostics(source=source)
+    parse(source, diags)
+    return [(d.span.line, d.span.column, d.code.value) for d in diags if d.span]
+
+
+def test_the_papers_forms() -> None:
+    p = parse_ok("FITS / SHAFT OF BODY1, HOLE OF BODY2\nMOVE / BODY1, PARLEL , SHAFT OF BODY1, 100\n")
+    fits, move = p.statements
+    assert isinstance(fits, A.RelationStmt) and fits.kind is RelationKind.FITS
+    assert fits.a is not None and (fits.a.feature.text, fits.a.body.text) == ("SHAFT", "BODY1")
+    assert fits.b is not None and (fits.b.feature.text, fits.b.body.text) == ("HOLE", "BODY2")
+    assert isinstance(move, A.ActionStmt) and move.kind is ActionKind.MOVE_PARLEL
+    assert move.amount is not None and move.amount.value == 100.0
+    assert move.feature is not None and move.feature.feature.text == "SHAFT"
+
+
+def test_spans_are_those_of_the_original_lines_across_continuations() -> None:
+    src = "B = BODY/\n  S = SHAFT/ 0, 0, 0, $  $$ c\n     0, 0, 1, $\n  7.5\nTERBOD\n"
+    (body,) = parse_ok(src).statements
+    assert isinstance(body, A.BodyDecl)
+    (s,) = body.features
+    assert s.kind is FeatureKind.SHAFT
+    assert s.span == Span(2, 3, 4, 6)
+    assert s.direction == A.Triple(0, 0, 1, Span(3, 6, 3, 13))
+    assert s.radius == A.Number(7.5, Span(4, 3, 4, 6))
+    assert s.text == "S = SHAFT/ 0, 0, 0, 0, 0, 1, 7.5"
+    assert body.span == Span(1, 1, 5, 7) and body.end == Span(5, 1, 5, 7)
+
+
+def test_case_insensitive_names_reported_upper_case() -> None:
+    p = parse_ok("peg = Body/\n Tip = vertex/ 0,0,0\nterbod\nfix / Peg\n")
+    body, fix = p.statements
+    assert isinstance(body, A.BodyDecl) and body.name.text == "PEG"
+    assert body.features[0].name.text == "TIP"
+    assert isinstance(fix, A.RelationStmt) and fix.kind is RelationKind.FIX_BODY
+    assert fix.body is not None and fix.body.text == "PEG"
+
+
+def test_fini_stops_reading() -> None:
+    p = parse_ok("B = BODY/\nTERBOD\nFINI\n;;; not even lexed $\n")
+    assert p.fini == Span(3, 1, 3, 5)
+    assert len(p.statements) == 1
+
+
+def test_several_errors_are_reported_and_good_statements_kept() -> None:
+    src = "P = POINT/ 0, 0\nQ = POINT/ 1, 2, 3\nAGANST / A OF B, C OF D\nFIX / B\n"
+    diags = Diagnostics(source=src)
+    p = parse(src, diags)
+    assert [(d.span.line if d.span else 0, d.code.value) for d in diags] == [
+        (1, "syntax-error"), (3, "unknown-statement")]
+    assert [type(s).__name__ for s in p.statements] == ["GeometryDef", "RelationStmt"]
+
+
+def test_missing_of_and_comma_recover_as_if_present() -> None:
+    src = "AGAINST / TOP TABLE BOT OF PEG\n"
+    diags = Diagnostics(source=src)
+    (stmt,) = parse(src, diags).statements
+    assert [d.code.value for d in diags] == ["missing-of", "missing-comma"]
+    assert isinstance(stmt, A.RelationStmt) and stmt.a is not None and stmt.a.body.text == "TABLE"
+
+
+def test_reserved_words_only() -> None:
+    assert codes("SHAFT = BODY/\nHOLE = SHAFT/ 0,0,0, 0,0,1, 1\nTERBOD\n") == []
+    assert codes("PARLEL = BODY/\nTERBOD\n") == [(1, 1, "reserved-word")]
+    assert codes("B = BODY/\nTERBOD\nSITU / REFDIR\n") == [(3, 8, "reserved-word")]
+
+
+def test_empty_and_comment_only_sources() -> None:
+    assert parse_ok("").statements == ()
+    assert parse_ok("$$ nothing\n\n   \n").statements == ()
+
+
+def test_crlf_line_endings() -> None:
+    p = parse_ok("B = BODY/\r\n F = FACE/ 0,0,0, $\r\n 0,0,1\r\nTERBOD\r\n")
+    (body,) = p.statements
+    assert isinstance(body, A.BodyDecl) and body.features[0].span.end_line == 3
