@@ -94,7 +94,8 @@ def _solve(args: argparse.Namespace, source: str, out: TextIO, err: TextIO) -> i
     from rapt.export import render_solution
     from rapt.pipeline import SolveOptions, solve_source
 
-    options = SolveOptions(max_cycle=args.max_cycle, numeric=not args.no_numeric, branch=args.branch)
+    options = SolveOptions(max_cycle=args.max_cycle, numeric=not args.no_numeric, branch=args.branch,
+                           explain=args.explain)
     solved = solve_source(source, args.file, options)
     diags = solved.diagnostics
     text = render_solution(solved, args.format, explain=args.explain)

@@ -23,6 +23,7 @@ class SolveOptions:
     max_cycle: int = 4
     numeric: bool = True
     branch: int | None = None
+    explain: str | None = None
 
 
 @dataclass
@@ -58,16 +59,26 @@ def check_source(source: str, filename: str = "<input>") -> Checked:
 
 def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None = None) -> "Solution | None":
     """From a checked model to every body's pose in every situation."""
+    from rapt.algebra.tolerance import DEFAULT_TOL
     from rapt.network.build import build_network
     from rapt.reduce.engine import reduce_network
-    from rapt.solve.place import place
+    from rapt.solve.solver import model_scale, report_residue, solve_symbolic
 
     options = options or SolveOptions()
+    tol = DEFAULT_TOL.scaled(model_scale(model))
     network = build_network(model)
-    reduction = reduce_network(network, diags, max_cycle=options.max_cycle)
+    reduction = reduce_network(network, diags, max_cycle=options.max_cycle, tol=tol)
     if diags.has_errors:
         return None
-    return place(model, network, reduction, diags, options)
+    solution, residue = solve_symbolic(model, network, reduction, diags, tol, explain=options.explain)
+    if residue.nodes and options.numeric:
+        from rapt.solve.numeric import solve_residue
+
+        solution = solve_residue(model, network, reduction, solution, residue, diags, options)
+    if diags.has_errors:
+        return None
+    report_residue(solution, diags)
+    return solution
 
 
 def solve_source(source: str, filename: str = "<input>", options: SolveOptions | None = None) -> Solved:

@@ -1,0 +1,59 @@
+"""`rapt solve --format text`: a readable table per situation."""
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from rapt.pipeline import Solved
+
+
+def _num(x: float) -> str:
+    if abs(x) < 5e-10:
+        x = 0.0
+    return f"{x:.6g}"
+
+
+def _rotation(R: np.ndarray) -> str:
+    c = max(-1.0, min(1.0, (np.trace(R) - 1.0) / 2.0))
+    angle = math.degrees(math.acos(c))
+    if angle < 1e-9:
+        return "none"
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    n = np.linalg.norm(w)
+    if n < 1e-9:  # a half turn: the axis from the symmetric part
+        M = (R + np.eye(3)) / 2.0
+        w = M[:, int(np.argmax(np.diag(M)))]
+        n = np.linalg.norm(w)
+    axis = w / n
+    return f"{_num(angle)} deg about ({', '.join(_num(a) for a in axis)})"
+
+
+def to_text(solved: "Solved", *, explain: str | None = None) -> str:
+    sol = solved.solution
+    if sol is None or solved.diagnostics.has_errors:
+        return ""
+    lines: list[str] = []
+    for s in sol.situations:
+        lines.append(f"situation {s.index} ({s.name})")
+        width = max([4] + [len(b) for b in s.bodies])
+        lines.append(f"  {'body':<{width}}  dof  method      position                 rotation")
+        for name, p in s.bodies.items():
+            pos = "(" + ", ".join(_num(v) for v in p.pose[:3, 3]) + ")"
+            lines.append(f"  {name:<{width}}  {p.dof:>3}  {p.method.value:<10}  {pos:<23}  {_rotation(p.pose[:3, :3])}")
+            if p.dof:
+                lines.append(f"  {'':<{width}}       free: {p.freedom}")
+        lines.append("")
+    if sol.branches > 1:
+        lines.append(f"{sol.branches} discrete solutions; showing branch {sol.branch} (pick another with --branch K)")
+    if sol.residue:
+        lines.append("not solved (residue):")
+        lines.extend(f"  {r}" for r in sol.residue)
+    if explain is not None:
+        lines.append("derivations:")
+        for (body, sit), steps in sorted(sol.explanations.items(), key=lambda kv: (kv[0][1], kv[0][0])):
+            lines.append(f"  {body} in situation {sit}:")
+            lines.extend(f"    {t}" for t in steps)
+    return "\n".join(lines).rstrip() + "\n"

@@ -1,0 +1,74 @@
+"""The chaining rule: around a cycle of at most `max_cycle` links, chain all but one
+link into a relation between the ends of the last, and intersect it with that
+link. The result replaces the link only when it has fewer degrees of freedom
+(the paper's acceptance test), so the DOF sum falls at every accepted step.
+
+Chains are composed left to right from the closing link's first node; a prefix
+that is not a coset, or is already everything (dim 6), ends that path.
+"""
+from __future__ import annotations
+
+from rapt.algebra import Coset, compose_cosets, intersect
+from rapt.network.graph import Link
+from rapt.network.provenance import Provenance, derived
+from rapt.reduce.solution import refine, report_conflict
+from rapt.reduce.state import State
+
+
+def _paths(st: State, closing: Link, max_cycle: int):  # yields (chained coset of b2a, provs)
+    net = st.net
+    a, b = closing.a, closing.b
+    max_links = max_cycle - 1
+
+    def walk(node: int, prefix: Coset, provs: list[Provenance], seen: set[int]):
+        for nxt in net.adj[node]:
+            if nxt in seen or (node == a and nxt == b):
+                continue
+            link = net.link(node, nxt)
+            assert link is not None
+            comp = compose_cosets(prefix, link.coset_from(node), st.tol)
+            st.counts["compose"] += 1
+            if comp.coset is None or comp.dim >= 6:
+                continue
+            if nxt == b:
+                yield comp.coset, provs + [link.prov]
+            elif len(provs) + 1 < max_links:
+                seen.add(nxt)
+                yield from walk(nxt, comp.coset, provs + [link.prov], seen)
+                seen.discard(nxt)
+
+    for n1 in list(net.adj[a]):
+        if n1 == b:
+            continue
+        first = net.link(a, n1)
+        assert first is not None
+        yield from walk(n1, first.coset_from(a), [first.prov], {a, n1})
+
+
+def chain_pass(st: State, max_cycle: int) -> bool:
+    """Search cycles through the changed links; True when any link was replaced."""
+    todo = [lk for lk in st.changed if st.net.link(lk.a, lk.b) is lk]
+    st.changed.clear()
+    progress = False
+    for closing in todo:
+        if st.conflicts:
+            return progress
+        if st.net.link(closing.a, closing.b) is not closing or closing.dim == 0:
+            continue
+        for chained, provs in _paths(st, closing, max_cycle):
+            res = intersect(closing.coset, chained, st.tol)
+            st.counts["chain-try"] += 1
+            if not res.consistent:
+                report_conflict(
+                    st, f"the cycle through {st.net.name(closing.a)} and {st.net.name(closing.b)} cannot close",
+                    res.violation, closing.prov, *provs,
+                )
+                return progress
+            assert res.coset is not None
+            if res.coset.dim < closing.dim:
+                st.counts["chain"] += 1
+                refine(st, closing, res.coset, derived("chain", closing.prov, *provs))
+                progress = True
+                if closing.dim == 0:
+                    break
+    return progress

@@ -1,0 +1,159 @@
+"""The solution rule: two links on one node pair become their intersection.
+
+Also the insertion of a link into the network (which is where pairs meet) and
+the self-loop case (both ends folded into one node): the link must then hold
+at the identity.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from rapt.algebra import Coset, intersect
+from rapt.algebra import relations as rel
+from rapt.diagnostics import Code, Severity, Span
+from rapt.network.graph import Cell, Link
+from rapt.network.provenance import Provenance, Source, derived
+from rapt.reduce.state import Conflict, State
+
+
+def new_link(a: int, b: int, cell: Cell, left: np.ndarray | None = None, right: np.ndarray | None = None) -> Link:
+    link = Link(a, b, cell, left, right)
+    cell.links.append(link)
+    return link
+
+
+def report_conflict(st: State, message: str, violation: float, *provs: Provenance) -> None:
+    found: dict[tuple[int, int, str], Source] = {}
+    for p in provs:
+        for src in p.sources():
+            found[(src.line, src.column, src.text)] = src
+    sources = tuple(found[k] for k in sorted(found))
+    st.conflicts.append(Conflict(message, violation, sources))
+    stated = [s for s in sources if s.line]
+    lines = ", ".join(str(s.line) for s in stated)
+    span = Span.at(stated[0].line, stated[0].column) if stated else None
+    notes = tuple((f"involved: {s.text}", Span.at(s.line, s.column)) for s in stated[1:])
+    st.diags.report(
+        Severity.ERROR, Code.INCONSISTENT, span, notes,
+        message=f"{message}; violated by {violation:.3g} (statements on lines {lines})",
+    )
+
+
+def _single_relation(prov: Provenance) -> Source | None:
+    """The one relation statement a link stands for (through merges), if it is one."""
+    while prov.rule == "merge":
+        prov = prov.parents[0]
+    if prov.rule == "statement" and prov.source is not None and prov.source.kind == "relation":
+        return prov.source
+    return None
+
+
+def _warn_redundant(st: State, prov: Provenance) -> None:
+    src = _single_relation(prov)
+    if src is not None and src not in st.redundant:
+        st.redundant.append(src)
+        st.diags.warning(Code.REDUNDANT, Span.at(src.line, src.column), statement=src.text)
+
+
+def insert(st: State, link: Link) -> None:
+    """Put a link into the network, meeting whatever is already on its pair."""
+    if st.conflicts:
+        return
+    if link.a == link.b:
+        _self_loop(st, link)
+        return
+    old = st.net.link(link.a, link.b)
+    if old is None:
+        st.net.put(link)
+        st.touch(link)
+        return
+    _solve_pair(st, old, link)
+
+
+def refine(st: State, link: Link, coset: Coset, prov: Provenance) -> None:
+    link.cell.coset = link.to_cell(coset)
+    link.cell.prov = prov
+    st.touch(link)
+
+
+def _self_loop(st: State, link: Link) -> None:
+    res = intersect(link.coset, rel.identity_link(), st.tol)
+    st.counts["solution"] += 1
+    link.cell.links.remove(link)
+    if not res.consistent:
+        report_conflict(st, f"{st.net.name(link.a)} cannot satisfy its own relation", res.violation, link.prov)
+        return
+    if link.cell.links:  # a grasp: the shared pose is now known
+        assert res.coset is not None
+        sibling = link.cell.links[0]
+        link.cell.links.append(link)
+        if res.coset.dim < link.cell.coset.dim:
+            refine(st, link, res.coset, derived("solution", link.prov))
+        link.cell.links.remove(link)
+        st.touch(sibling)
+    else:
+        _warn_redundant(st, link.prov)
+
+
+def _solve_pair(st: State, old: Link, new: Link) -> None:
+    st.counts["solution"] += 1
+    c_new = new.coset if new.a == old.a else new.coset.inverse()
+    res = intersect(old.coset, c_new, st.tol)
+    if not res.consistent:
+        report_conflict(
+            st, f"{st.net.name(old.a)} and {st.net.name(old.b)} cannot be related as stated",
+            res.violation, old.prov, new.prov,
+        )
+        new.cell.links.remove(new)
+        return
+    assert res.coset is not None
+    keep, drop = old, new
+    if new.cell.tied and not old.cell.tied:
+        # the tied link must stay: its cell is shared with other situations
+        st.net.remove(old)
+        st.net.put(new)
+        keep, drop = new, old
+    d = res.coset.dim
+    if d == keep.dim and d == drop.dim:
+        _warn_redundant(st, new.prov)          # the same set twice: the later one adds nothing
+    elif d == keep.dim:
+        _warn_redundant(st, drop.prov)
+    elif d == drop.dim:
+        _warn_redundant(st, keep.prov)
+    if d < keep.dim:
+        refine(st, keep, res.coset, derived("solution", keep.prov, drop.prov))
+    if drop.cell is keep.cell:
+        drop.cell.links.remove(drop)
+        st.deferred.append(drop)   # one grasp seen twice on a pair: checked after placement
+        return
+    if drop.cell.tied:
+        _fold_cell(st, keep, drop)
+    else:
+        drop.cell.links.remove(drop)
+
+
+def _fold_cell(st: State, keep: Link, drop: Link) -> None:
+    """Two grasp cells meet on one pair: express drop's cell through keep's and unify."""
+    # On this pair both say b2a: keep.left @ K @ keep.right == D' where D' is drop's view.
+    # drop's view (oriented like keep) = M(D); solve D = f(K) and re-point drop's links.
+    eye = np.eye(4)
+    kl = keep.left if keep.left is not None else eye
+    kr = keep.right if keep.right is not None else eye
+    dl = drop.left if drop.left is not None else eye
+    dr = drop.right if drop.right is not None else eye
+    if drop.a == keep.a:
+        # dl D dr = kl K kr  ->  D = dl^-1 kl K kr dr^-1
+        pre, post = np.linalg.inv(dl) @ kl, kr @ np.linalg.inv(dr)
+    else:
+        # (dl D dr)^-1 = kl K kr -> D = dl^-1 (kl K kr)^-1 dr^-1: not a left/right transport of K
+        drop.cell.links.remove(drop)
+        st.deferred.append(drop)
+        return
+    drop.cell.links.remove(drop)
+    for lk in list(drop.cell.links):
+        lk.left = (lk.left if lk.left is not None else eye) @ pre
+        lk.right = post @ (lk.right if lk.right is not None else eye)
+        lk.cell = keep.cell
+        keep.cell.links.append(lk)
+        st.touch(lk)
+    drop.cell.links.clear()

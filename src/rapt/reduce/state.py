@@ -1,0 +1,58 @@
+"""The reducer's working state: the network, the absorbed nodes, the work queues."""
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rapt.algebra.tolerance import Tolerance
+from rapt.diagnostics import Diagnostics
+from rapt.network.graph import Link, Network
+from rapt.network.provenance import Provenance, Source
+
+
+@dataclass(frozen=True)
+class Absorbed:
+    """Node `node` was folded into `into`: P_node = P_into @ node2into."""
+
+    into: int
+    node2into: np.ndarray
+    prov: Provenance
+
+
+@dataclass(frozen=True)
+class Conflict:
+    message: str
+    violation: float
+    sources: tuple[Source, ...]
+
+
+@dataclass
+class State:
+    net: Network
+    diags: Diagnostics
+    tol: Tolerance
+    absorbed: dict[int, Absorbed] = field(default_factory=dict)
+    merge_queue: list[Link] = field(default_factory=list)
+    changed: set[Link] = field(default_factory=set)   # links to search cycles through
+    conflicts: list[Conflict] = field(default_factory=list)
+    redundant: list[Source] = field(default_factory=list)
+    deferred: list[Link] = field(default_factory=list)  # tied links the rules could not fold
+    counts: Counter[str] = field(default_factory=Counter)
+
+    def root(self, node: int) -> tuple[int, np.ndarray | None]:
+        """The surviving node that `node` was folded into, and node2root (None = identity)."""
+        T: np.ndarray | None = None
+        while node in self.absorbed:
+            ab = self.absorbed[node]
+            T = ab.node2into if T is None else ab.node2into @ T
+            node = ab.into
+        return node, T
+
+    def touch(self, link: Link) -> None:
+        """Mark a link changed: cycles through it are searched again; FIX links merge."""
+        for lk in link.cell.links or [link]:
+            self.changed.add(lk)
+            if lk.cell.coset.dim == 0:
+                self.merge_queue.append(lk)

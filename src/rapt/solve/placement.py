@@ -1,0 +1,117 @@
+"""Placement: from the reduced network to a pose for every node.
+
+Walks out from the WORLD (then from a root of each free component) in order of
+situation, so that a node's reference pose (the same body's pose in the
+previous situation, or its declared frame, the identity, in situation 0) is
+known when it is placed. A node's feasible set is the intersection of what each
+placed neighbour's link allows; its pose is the member of that set nearest the
+reference.
+"""
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rapt.algebra import Coset, compose_cosets, intersect
+from rapt.algebra import relations as rel
+from rapt.algebra.tolerance import Tolerance
+from rapt.network.graph import EYE, WORLD, Network
+from rapt.reduce import Reduction
+
+
+@dataclass
+class Placed:
+    """Poses of the surviving nodes and how each was reached."""
+
+    pose: dict[int, np.ndarray] = field(default_factory=dict)
+    world_coset: dict[int, Coset | None] = field(default_factory=dict)  # feasible set in the world
+    parent: dict[int, int] = field(default_factory=dict)               # the tree edge used
+    component: dict[int, int] = field(default_factory=dict)            # component root
+    failed: list[int] = field(default_factory=list)                    # nodes with an empty feasible set
+
+
+def min_situations(net: Network, red: Reduction) -> dict[int, int]:
+    out: dict[int, int] = {}
+    for n in range(1, len(net.nodes)):
+        r, _ = red.root(n)
+        s = net.nodes[n].situation
+        if s < out.get(r, 1 << 30):
+            out[r] = s
+    return out
+
+
+def instance_pose(placed: Placed, red: Reduction, node: int) -> np.ndarray:
+    r, n2r = red.root(node)
+    P = placed.pose[r]
+    return P if n2r is None else P @ n2r
+
+
+def place_nodes(net: Network, red: Reduction, tol: Tolerance) -> Placed:
+    placed = Placed()
+    placed.pose[WORLD] = np.eye(4)
+    placed.world_coset[WORLD] = rel.identity_link()
+    placed.component[WORLD] = WORLD
+    first_sit = min_situations(net, red)
+    roots = sorted(first_sit, key=lambda n: (first_sit[n], n))
+    counter = 0
+
+    def reference(node: int) -> np.ndarray:
+        """The node's body as it was before its latest move, else as declared (identity)."""
+        info = net.nodes[node]
+        for s in range(info.situation - 1, -1, -1):
+            r, n2r = red.root(net.node_of[(info.body, s)])
+            if r == node:
+                continue
+            if r in placed.pose:
+                return placed.pose[r] if n2r is None else placed.pose[r] @ n2r
+            break
+        return np.eye(4)
+
+    def grow(start: int) -> None:
+        nonlocal counter
+        heap: list[tuple[int, int, int]] = []
+        for nb in net.adj[start]:
+            counter += 1
+            heapq.heappush(heap, (first_sit.get(nb, 0), counter, nb))
+        while heap:
+            _, _, y = heapq.heappop(heap)
+            if y in placed.pose:
+                continue
+            feasible: Coset | None = None
+            wc: Coset | None = None
+            for x in net.adj[y]:
+                if x not in placed.pose:
+                    continue
+                link = net.link(x, y)
+                assert link is not None
+                cand = link.coset_from(x).transport(placed.pose[x], EYE)
+                if feasible is None:
+                    feasible = cand
+                    placed.parent[y] = x
+                    wx = placed.world_coset.get(x)
+                    wc = None if wx is None else compose_cosets(wx, link.coset_from(x), tol).coset
+                else:
+                    res = intersect(feasible, cand, tol)
+                    if res.coset is None:
+                        placed.failed.append(y)
+                        continue
+                    feasible = res.coset
+            assert feasible is not None
+            placed.pose[y] = feasible.project(reference(y))
+            placed.world_coset[y] = wc
+            placed.component[y] = placed.component[placed.parent[y]]
+            for nb in net.adj[y]:
+                if nb not in placed.pose:
+                    counter += 1
+                    heapq.heappush(heap, (first_sit.get(nb, 0), counter, nb))
+
+    grow(WORLD)
+    for r in roots:
+        if r not in placed.pose:
+            placed.pose[r] = reference(r)
+            placed.world_coset[r] = None
+            placed.component[r] = r
+            grow(r)
+    return placed
