@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rapt.diagnostics import Code, Diagnostics, Span
+from rapt.diagnostics import Code, Diagnostics, Severity, Span
 from rapt.diagnostics.suggest import did_you_mean
 from rapt.model import frames
 from rapt.model.kinds import RELATION_SPECS, ActionKind, FeatureKind, RelationKind
@@ -43,7 +43,9 @@ class _Builder:
     def declare(self, name: A.Name, what: str) -> bool:
         prev = self.top_names.get(name.text)
         if prev is not None:
-            self.diags.error(Code.DUPLICATE_NAME, name.span, what=what, name=name.text, line=prev[1].line)
+            self.diags.report(Severity.ERROR, Code.DUPLICATE_NAME, name.span,
+                              notes=((f"{name.text} is first defined here, as a {prev[0]}", prev[1]),),
+                              what=what, name=name.text, line=prev[1].line)
             return False
         self.top_names[name.text] = (what, name.span)
         return True
@@ -60,6 +62,11 @@ class _Builder:
                 if self.declare(s.name, "body"):
                     unique.append(s)
         for s in self.program.statements:
+            if isinstance(s, A.GeometryDef) and self.geometry.get(s.name.text) is s:
+                value = self.resolve(s.value, s.kind.value.lower())
+                if s.kind is A.GeometryKind.VECTOR and value is not None and frames.is_zero(value):
+                    self.diags.error(Code.ZERO_VECTOR, _span(s.value), what=f"the vector {s.name.text}")
+        for s in self.program.statements:
             if isinstance(s, A.BodyDecl):
                 body = self.body(s)  # a duplicate's features are still checked
                 if any(s is u for u in unique):
@@ -71,7 +78,10 @@ class _Builder:
         while isinstance(v, A.Name):
             d = self.geometry.get(v.text)
             if d is None:
-                hint = did_you_mean(v.text, self.geometry)
+                if v.text in self.top_names:
+                    hint = f"; {v.text} is a {self.top_names[v.text][0]}, not a point or vector"
+                else:
+                    hint = did_you_mean(v.text, self.geometry)
                 self.diags.error(Code.UNKNOWN_NAME, v.span, what=what, name=v.text, hint=hint)
                 return None
             if v.text in seen:
@@ -81,14 +91,21 @@ class _Builder:
             v = d.value
         return np.array(v.values, dtype=float)
 
+    def zero_vector_name(self, v: A.Vec) -> bool:
+        """True if `v` names a VECTOR, whose zero value was reported at its definition."""
+        return isinstance(v, A.Name) and v.text in self.geometry \
+            and self.geometry[v.text].kind is A.GeometryKind.VECTOR
+
     def body(self, decl: A.BodyDecl) -> Body:
         features: dict[str, Feature] = {}
         first_span: dict[str, Span] = {}
         for f in decl.features:
             feature = self.feature(decl.name.text, f)
             if f.name.text in features:
-                self.diags.error(Code.DUPLICATE_NAME, f.name.span, what="feature",
-                                 name=f"{f.name.text} OF {decl.name.text}", line=first_span[f.name.text].line)
+                first = first_span[f.name.text]
+                self.diags.report(Severity.ERROR, Code.DUPLICATE_NAME, f.name.span,
+                                  notes=((f"{f.name.text} is first defined here", first),), what="feature",
+                                  name=f"{f.name.text} OF {decl.name.text}", line=first.line)
                 continue
             first_span[f.name.text] = f.name.span
             features[f.name.text] = feature
@@ -103,7 +120,8 @@ class _Builder:
             dname = _DIRECTION_NAME[f.kind]
             direction = self.resolve(f.direction, "vector")
             if direction is not None and frames.is_zero(direction):
-                self.diags.error(Code.ZERO_VECTOR, _span(f.direction), what=f"the {dname} of {f.name.text}")
+                if not self.zero_vector_name(f.direction):
+                    self.diags.error(Code.ZERO_VECTOR, _span(f.direction), what=f"the {dname} of {f.name.text}")
                 direction = None
             ok = ok and direction is not None
         refdir = None
@@ -113,7 +131,8 @@ class _Builder:
                 self.diags.error(Code.REFDIR_ON_VERTEX, _span(f.refdir), feature=f.name.text)
                 refdir = None
             elif refdir is not None and frames.is_zero(refdir):
-                self.diags.error(Code.ZERO_VECTOR, _span(f.refdir), what=f"the REFDIR of {f.name.text}")
+                if not self.zero_vector_name(f.refdir):
+                    self.diags.error(Code.ZERO_VECTOR, _span(f.refdir), what=f"the REFDIR of {f.name.text}")
                 refdir = None
             elif refdir is not None and direction is not None and frames.refdir_parallel(refdir, direction):
                 self.diags.error(Code.REFDIR_PARALLEL, _span(f.refdir), feature=f.name.text,
@@ -132,7 +151,10 @@ class _Builder:
     def body_ref(self, name: A.Name) -> Body | None:
         b = self.model.bodies.get(name.text)
         if b is None:
-            hint = did_you_mean(name.text, self.model.bodies)
+            if name.text in self.geometry:
+                hint = f"; {name.text} is a {self.geometry[name.text].kind.value.lower()}, not a body"
+            else:
+                hint = did_you_mean(name.text, self.model.bodies)
             self.diags.error(Code.UNKNOWN_BODY, name.span, name=name.text, hint=hint)
         return b
 
@@ -232,8 +254,9 @@ class _Builder:
                     self.diags.error(Code.GRASP_SELF, s.other.span, body=body.name)
                     return None
                 if pair in held:
-                    self.diags.error(Code.GRASP_TWICE, s.span, holder=body.name, part=part.name,
-                                     line=held[pair].line)
+                    self.diags.report(Severity.ERROR, Code.GRASP_TWICE, s.span,
+                                      notes=(("grasped here", held[pair]),),
+                                      holder=body.name, part=part.name, line=held[pair].line)
                     return None
                 if _carries(held, part.name, body.name):
                     self.diags.error(Code.GRASP_CYCLE, s.span, holder=body.name, part=part.name)
