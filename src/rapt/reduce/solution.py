@@ -104,16 +104,18 @@ def _solve_pair(st: State, old: Link, new: Link) -> None:
             st, f"{st.net.name(old.a)} and {st.net.name(old.b)} cannot be related as stated",
             res.violation, old.prov, new.prov,
         )
-        new.cell.links.remove(new)
+        _detach(new)
         return
     assert res.coset is not None
-    keep, drop = old, new
+    keep, drop, joint = old, new, res.coset
     if new.cell.tied and not old.cell.tied:
         # the tied link must stay: its cell is shared with other situations
         st.net.remove(old)
         st.net.put(new)
         keep, drop = new, old
-    d = res.coset.dim
+        if new.a != old.a:
+            joint = joint.inverse()
+    d = joint.dim
     if d == keep.dim and d == drop.dim:
         _warn_redundant(st, new.prov)          # the same set twice: the later one adds nothing
     elif d == keep.dim:
@@ -121,15 +123,20 @@ def _solve_pair(st: State, old: Link, new: Link) -> None:
     elif d == drop.dim:
         _warn_redundant(st, keep.prov)
     if d < keep.dim:
-        refine(st, keep, res.coset, derived("solution", keep.prov, drop.prov))
+        refine(st, keep, joint, derived("solution", keep.prov, drop.prov))
     if drop.cell is keep.cell:
-        drop.cell.links.remove(drop)
+        _detach(drop)
         st.deferred.append(drop)   # one grasp seen twice on a pair: checked after placement
         return
     if drop.cell.tied:
         _fold_cell(st, keep, drop)
     else:
-        drop.cell.links.remove(drop)
+        _detach(drop)
+
+
+def _detach(link: Link) -> None:
+    if link in link.cell.links:
+        link.cell.links.remove(link)
 
 
 def _fold_cell(st: State, keep: Link, drop: Link) -> None:
@@ -146,10 +153,10 @@ def _fold_cell(st: State, keep: Link, drop: Link) -> None:
         pre, post = np.linalg.inv(dl) @ kl, kr @ np.linalg.inv(dr)
     else:
         # (dl D dr)^-1 = kl K kr -> D = dl^-1 (kl K kr)^-1 dr^-1: not a left/right transport of K
-        drop.cell.links.remove(drop)
+        _detach(drop)
         st.deferred.append(drop)
         return
-    drop.cell.links.remove(drop)
+    _detach(drop)
     for lk in list(drop.cell.links):
         lk.left = (lk.left if lk.left is not None else eye) @ pre
         lk.right = post @ (lk.right if lk.right is not None else eye)

@@ -179,18 +179,57 @@ def _projector(basis: np.ndarray, scale: float) -> np.ndarray:
     return np.linalg.inv(S) @ q @ q.T @ S
 
 
+def _fmt(v: np.ndarray) -> str:
+    return "(" + ", ".join(f"{0.0 if abs(x) < 5e-10 else x:.6g}" for x in v) + ")"
+
+
+def _one_twist(xi: np.ndarray) -> str:
+    v, w = xi[:3], xi[3:]
+    nw = float(np.linalg.norm(w))
+    if nw < 1e-9:
+        return f"translation along {_fmt(v / np.linalg.norm(v))}"
+    u = w / nw
+    point = np.cross(w, v) / nw**2
+    pitch = float(np.dot(w, v)) / nw**2
+    if abs(pitch) < 1e-9:
+        return f"rotation about the line through {_fmt(point)} along {_fmt(u)}"
+    return f"screw motion about the line through {_fmt(point)} along {_fmt(u)}, pitch {pitch:.6g} mm/rad"
+
+
 def describe_twists(basis: np.ndarray) -> str:
-    """Words for a span of world twists (v, w), rows."""
+    """Words for a span of world twists (v, w), given as rows."""
     k = basis.shape[0]
     if k == 0:
         return "none: fully determined"
     if k == 6:
         return "free: any position"
-    w = basis[:, 3:]
-    rot = int(np.linalg.matrix_rank(w, tol=1e-8)) if w.size else 0
-    words = []
-    if rot == 0:
-        words.append(f"translation in {k} direction{'s' if k > 1 else ''}")
-    else:
-        words.append(f"{k} degrees of freedom ({rot} rotational)")
-    return ", ".join(words)
+    W = basis[:, 3:]
+    _, s, vt = np.linalg.svd(W.T, full_matrices=True) if k else (None, np.zeros(0), None)
+    r = int(np.sum(s > 1e-8))
+    # combinations of the basis with no rotation: the pure translations in the span
+    trans = (vt[r:] @ basis)[:, :3] if vt is not None else np.zeros((0, 3))
+    t = trans.shape[0]
+    if r == 0:
+        if t == 1:
+            return _one_twist(basis[0])
+        if t == 2:
+            n = np.cross(trans[0], trans[1])
+            return f"translation in the plane perpendicular to {_fmt(n / np.linalg.norm(n))}"
+        return "translation in any direction"
+    if r == 1:
+        rot = (vt[:1] @ basis)[0]
+        if t:  # remove the translational part that the span already has
+            q, _ = np.linalg.qr(trans.T)
+            rot = rot.copy()
+            rot[:3] -= q @ (q.T @ rot[:3])
+        words = _one_twist(rot)
+        if t == 1:
+            return f"{words}, and translation along {_fmt(trans[0] / np.linalg.norm(trans[0]))}"
+        if t == 2:
+            n = np.cross(trans[0], trans[1])
+            return f"{words}, and translation in the plane perpendicular to {_fmt(n / np.linalg.norm(n))}"
+        if t == 3:
+            return f"{words}, and translation in any direction"
+        return words
+    return f"{k} degrees of freedom: rotation about {'any axis' if r == 3 else 'two axes'}" + (
+        f" and translation in {t} direction{'s' if t != 1 else ''}" if t else "")

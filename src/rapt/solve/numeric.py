@@ -20,7 +20,7 @@ from scipy.sparse import lil_matrix
 from rapt.algebra import transforms as tf
 from rapt.diagnostics import Code, Diagnostics, Severity, Span
 from rapt.model import Model
-from rapt.network.graph import Network
+from rapt.network.graph import WORLD, Network
 from rapt.reduce import Reduction
 from rapt.solve.check import Key, Term, statement_terms
 from rapt.solve.freedom import describe_twists
@@ -61,7 +61,7 @@ def _problem(model: Model, net: Network, red: Reduction, solution: Solution, uns
     seen: set[int] = set()
     for key, n in net.node_of.items():
         r, n2r = red.root(n)
-        if component_of[r] in unsettled:
+        if r != WORLD and component_of[r] in unsettled:
             if r not in seen:
                 seen.add(r)
                 roots.append(r)
