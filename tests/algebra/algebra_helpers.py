@@ -40,11 +40,24 @@ def pose(rng: np.random.Generator, scale: float = 50.0) -> np.ndarray:
 
 
 def random_group(kind: SubgroupKind, rng: np.random.Generator) -> Subgroup:
-    return Subgroup(kind, unit(rng), point(rng, 20.0), float(rng.uniform(-5, 5)))
+    """Random data; pitch kept away from 0 (and points near the origin) so that numerical
+    ranks in the checks stay well conditioned (a tiny pitch is nearly a pitch-0 kind)."""
+    pitch = float(rng.uniform(0.5, 3.0) * rng.choice([-1.0, 1.0]))
+    return Subgroup(kind, unit(rng), point(rng, 5.0), pitch)
 
 
 def member(c: Coset | Subgroup, rng: np.random.Generator, scale: float = 2.0) -> np.ndarray:
     return c.element(rng.normal(size=c.dim) * scale)
+
+
+def member_principal(H: Subgroup, rng: np.random.Generator, scale: float = 2.0) -> np.ndarray:
+    """A member whose rotation angle is in (-pi, pi). For screws (H, Y) a coset intersection
+    can be a discrete family of cosets of the identity component; the algebra returns the
+    one on the principal turn, so tests that look for a given common point build it there."""
+    params = rng.normal(size=H.dim) * scale
+    if H.kind in (K.H, K.Y):
+        params[0] = np.clip(params[0], -3.0, 3.0)
+    return H.element(params)
 
 
 def assert_member(c: Coset | Subgroup, T: np.ndarray, what: str = "") -> None:
@@ -115,7 +128,7 @@ def product_rank(c1: Coset, c2: Coset, rng: np.random.Generator) -> int:
     if not cols:
         return 0
     s = np.linalg.svd(np.array(cols), compute_uv=False)
-    return int((s > 1e-5 * max(1.0, s[0])).sum())
+    return int((s > 1e-6 * max(1.0, s[0])).sum())
 
 
 def same_line(p1: np.ndarray, u1: np.ndarray, p2: np.ndarray, u2: np.ndarray) -> bool:

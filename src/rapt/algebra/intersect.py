@@ -14,6 +14,7 @@ choice removes is the violation. The result is (H1 ∩ H2) x, or empty.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from . import _vec as V
@@ -181,7 +182,8 @@ def _family(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tup
         t = 0.0
     if k1 == 1 and k2 == 1:
         s2 = 1.0 if V.dot(u, H2._u) > 0.0 else -1.0
-        return V.rot(u, t), t, V.rot(u, t - phi), s2 * (t - phi), ang
+        t2 = math.remainder(t - phi, V.TWO_PI)  # principal turn; _best_turns may move it
+        return V.rot(u, t), t, V.rot(u, t2), s2 * t2, ang
     if k1 == 1:
         r1 = V.rot(u, t)
         return r1, t, V.matmul(r1, V.transpose(Rd)), 0.0, ang
