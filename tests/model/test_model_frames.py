@@ -28,9 +28,11 @@ def test_frame_is_rigid_with_z_along_the_direction_and_x_from_refdir(p, d, r) ->
     if not refdir_parallel(r, d):
         T = feature2body(p, d, r)
         assert_rigid(T)
-        z = T[:3, 2]
-        rp = np.array(r) - (np.array(r) @ z) * z
-        np.testing.assert_allclose(T[:3, 0], rp / np.linalg.norm(rp), atol=1e-9)
+        z, x, rv = T[:3, 2], T[:3, 0], np.array(r)
+        assert abs(x @ z) < 1e-12
+        assert x @ rv > 0                       # x points along REFDIR's perpendicular part ...
+        normal = np.cross(z, rv)
+        assert abs(x @ normal) <= 1e-9 * np.linalg.norm(normal)   # ... in the plane of z and REFDIR
         np.testing.assert_allclose(T[:3, 1], np.cross(T[:3, 2], T[:3, 0]), atol=1e-12)
 
 

@@ -91,3 +91,21 @@ def test_crlf_line_endings() -> None:
     p = parse_ok("B = BODY/\r\n F = FACE/ 0,0,0, $\r\n 0,0,1\r\nTERBOD\r\n")
     (body,) = p.statements
     assert isinstance(body, A.BodyDecl) and body.features[0].span.end_line == 3
+
+
+def messages(source: str) -> list[str]:
+    diags = Diagnostics(source=source)
+    parse(source, diags)
+    return [d.message for d in diags]
+
+
+def test_friendly_messages_for_the_common_mistakes() -> None:
+    assert messages("P = POINT/ 0, 0 0\n") == ["expected ',' between the coordinates of the point"]
+    assert messages("FITS / S OF A H OF B\n") == ["expected ',' between the two features"]
+    assert messages("FITS / S A, H OF B\n") == ["expected OF between the feature S and its body"]
+    assert messages("B = BODY/\n F = FACE/ 0,0,0, 0,0,1\n") == ["BODY B is not closed by TERBOD"]
+    assert messages("TERBOD\n") == ["TERBOD without an open BODY block"]
+    assert messages("F = FACE/ 0,0,0, 0,0,1\n") == ["feature F is declared outside a BODY block"]
+    assert messages("B = BODY/\n S = SHAFT/ 0,0,0, 0,0,1\nTERBOD\n") == [
+        "a SHAFT needs a radius after its axis: SHAFT/ point, axis, radius [, REFDIR, vector]"]
+    assert messages("AGANST / A OF B, C OF D\n") == ["unknown statement AGANST; did you mean AGAINST?"]

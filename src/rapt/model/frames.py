@@ -68,6 +68,9 @@ def feature2body(point: ArrayLike, direction: ArrayLike | None,
         if refdir_parallel(refdir, z):
             raise ValueError("REFDIR is parallel to the feature's axis")
         x = unit(perpendicular_part(refdir, z))
+        # A REFDIR close to z leaves a small perpendicular part whose rounding
+        # error would show as x not quite perpendicular to z: project again.
+        x = unit(perpendicular_part(x, z))
     else:
         x = default_x(z)
     y = np.cross(z, x)
