@@ -53,14 +53,14 @@ class _Builder:
     def collect(self) -> None:
         # Names first, in source order (so a duplicate is the later one), then
         # the bodies, whose features may use points defined further down.
-        unique: list[A.BodyDecl] = []
+        unique: set[int] = set()   # id() of the first declaration of each body name
         for s in self.program.statements:
             if isinstance(s, A.GeometryDef):
                 if self.declare(s.name, s.kind.value.lower()):
                     self.geometry[s.name.text] = s
             elif isinstance(s, A.BodyDecl):
                 if self.declare(s.name, "body"):
-                    unique.append(s)
+                    unique.add(id(s))
         for s in self.program.statements:
             if isinstance(s, A.GeometryDef) and self.geometry.get(s.name.text) is s:
                 value = self.resolve(s.value, s.kind.value.lower())
@@ -69,7 +69,7 @@ class _Builder:
         for s in self.program.statements:
             if isinstance(s, A.BodyDecl):
                 body = self.body(s)  # a duplicate's features are still checked
-                if any(s is u for u in unique):
+                if id(s) in unique:
                     self.model.bodies[s.name.text] = body
 
     def resolve(self, v: A.Vec, what: str) -> np.ndarray | None:

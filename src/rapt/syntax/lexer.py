@@ -11,7 +11,7 @@ import math
 import re
 from dataclasses import dataclass
 from enum import Enum
-from typing import Iterator
+from typing import Iterator, NamedTuple
 
 from rapt.diagnostics import Code, Diagnostics, Span
 
@@ -27,13 +27,20 @@ class Tok(Enum):
     END = "the end of the statement"
 
 
-@dataclass(frozen=True)
-class Token:
+class Token(NamedTuple):
+    """A token (a NamedTuple: the lexer makes many, and these are cheap)."""
+
     kind: Tok
     text: str          # as written
     value: str         # upper-case text (NAME), the text otherwise
     number: float      # NUMBER only (0.0 otherwise)
-    span: Span
+    line: int
+    column: int
+    end_column: int
+
+    @property
+    def span(self) -> Span:
+        return Span(self.line, self.column, self.line, self.end_column)
 
     def describe(self) -> str:
         if self.kind is Tok.END:
@@ -75,18 +82,19 @@ def _tokenize_line(content: str, line: int, diags: Diagnostics) -> tuple[list[To
             pos += 1
             continue
         text = m.group()
-        span = Span(line, pos + 1, line, m.end() + 1)
-        if m.lastgroup == "number":
+        kind = m.lastgroup
+        end = m.end()
+        if kind == "name":
+            tokens.append(Token(Tok.NAME, text, text.upper(), 0.0, line, pos + 1, end + 1))
+        elif kind == "punct":
+            tokens.append(Token(_PUNCT[text], text, text, 0.0, line, pos + 1, end + 1))
+        elif kind == "number":
             value = float(text)
             if not math.isfinite(value):
-                diags.error(Code.BAD_NUMBER, span, value=text)
+                diags.error(Code.BAD_NUMBER, Span(line, pos + 1, line, end + 1), value=text)
                 bad = True
-            tokens.append(Token(Tok.NUMBER, text, text, value, span))
-        elif m.lastgroup == "name":
-            tokens.append(Token(Tok.NAME, text, text.upper(), 0.0, span))
-        elif m.lastgroup == "punct":
-            tokens.append(Token(_PUNCT[text], text, text, 0.0, span))
-        pos = m.end()
+            tokens.append(Token(Tok.NUMBER, text, text, value, line, pos + 1, end + 1))
+        pos = end
     return tokens, bad
 
 
@@ -121,10 +129,10 @@ def statements(source: str, diags: Diagnostics) -> Iterator[Statement]:
 
 
 def _finish(tokens: list[Token], pieces: list[str], bad: bool, line: int, col: int) -> Statement:
-    end = Token(Tok.END, "", "", 0.0, Span.at(line, col))
+    end = Token(Tok.END, "", "", 0.0, line, col, col + 1)
     if tokens:
-        first, last = tokens[0].span, tokens[-1].span
-        span = Span(first.line, first.column, last.end_line, last.end_column)
+        first, last = tokens[0], tokens[-1]
+        span = Span(first.line, first.column, last.line, last.end_column)
     else:
         span = end.span
     return Statement(tuple(tokens) + (end,), " ".join(pieces), span, bad)
