@@ -1,0 +1,1 @@
+"""Peer solvers driven on the bench workloads (optional; see bench/README.md)."""

@@ -1,0 +1,414 @@
+"""Benchmark workloads: RAPT programs (as text) with their true poses, by construction.
+
+Each generator returns a `Workload`: the program text, a neutral description of the same
+assembly (bodies, features, relations) that the peer benches translate into their own
+constraint languages, and the known body2world pose and degrees of freedom of every body.
+
+Workloads (N = number of bodies):
+
+- ``stack-free``:   a coaxial stack. Body i has a bottom FACE and a SHAFT below (z = 0) and a
+  top FACE and a HOLE above (z = H); body i is AGAINST (bottom on top) and FITS (shaft in
+  hole) body i-1; B0 is FIXed to the world. Each body keeps its spin: dof 1, pose known up
+  to a rotation about the common axis (the check compares the axis only).
+- ``stack-locked``: the same, with a second, off-axis pin/hole FITS that locks the spin
+  (as in the RAPT papers); every pose is unique: body i at z = i*H.
+- ``stack-side``:   the same stack locked another way: COPLANAR side faces.
+- ``tree``:         a branching tree: each body sits on a random earlier body with a free
+  slot (4 slots per body: a hole and a lock hole each, at (+-S, +-S) on its top), with
+  AGAINST, FITS and the lock FITS. Fully determined.
+- ``grid``:         a brick wall (a pyramid of plates). A fixed BASE carries pins; every
+  plate (brick) has two holes below and two pins above; a brick in row r rests on the two
+  bricks below it (AGAINST both, FITS each hole on one pin of each): closed loops
+  everywhere. Row 0 rests on BASE. Fully determined.
+
+Everything here is plain Python + numpy; nothing imports rapt.
+"""
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import dataclass, field
+from typing import Callable, Iterable
+
+import numpy as np
+
+# Dimensions (mm)
+H = 10.0        # stack body height
+R_SHAFT = 5.0   # main shaft / hole radius
+PIN_X = 20.0    # lock pin offset along the body's x axis
+R_PIN = 2.0     # lock pin radius
+SIDE_X = 30.0   # side face of the stack-side variant
+SLOT = 40.0     # tree slot offset (+-SLOT, +-SLOT)
+BRICK_L = 40.0  # brick pitch along x (holes/pins at +-BRICK_L/4)
+BRICK_T = 8.0   # brick thickness
+
+WORKLOADS = ("stack-free", "stack-locked", "stack-side", "tree", "grid")
+DEFAULT_WORKLOADS = ("stack-free", "stack-locked", "tree", "grid")
+
+
+@dataclass(frozen=True)
+class Feature:
+    name: str
+    kind: str                              # FACE, SHAFT, HOLE
+    origin: tuple[float, float, float]     # in body coordinates
+    axis: tuple[float, float, float]       # unit normal / axis, body coordinates
+    radius: float | None = None
+
+
+@dataclass
+class Body:
+    name: str
+    features: dict[str, Feature] = field(default_factory=dict)
+
+    def add(self, name: str, kind: str, origin, axis, radius=None) -> None:
+        self.features[name] = Feature(name, kind, tuple(map(float, origin)), tuple(map(float, axis)),
+                                      None if radius is None else float(radius))
+
+
+@dataclass(frozen=True)
+class Relation:
+    kind: str               # AGAINST, FITS, COPLANAR
+    a: tuple[str, str]      # (body, feature) of the body being placed (the child)
+    b: tuple[str, str]      # (body, feature) of the body it rests on (already placed)
+
+
+@dataclass
+class Workload:
+    name: str
+    n: int
+    bodies: list[Body]                      # in placement order (parents before children)
+    fixed: list[str]                        # FIXed to the world
+    relations: list[Relation]               # in statement order
+    poses: dict[str, np.ndarray]            # true body2world
+    dof: dict[str, int]                     # expected freedom of each body (situation 0)
+    params: dict = field(default_factory=dict)
+
+    @property
+    def n_relations(self) -> int:
+        return len(self.relations) + len(self.fixed)
+
+    def body(self, name: str) -> Body:
+        return self._index()[name]
+
+    def _index(self) -> dict[str, Body]:
+        idx = getattr(self, "_idx", None)
+        if idx is None:
+            idx = {b.name: b for b in self.bodies}
+            self._idx = idx
+        return idx
+
+    def relations_of(self) -> dict[str, list[Relation]]:
+        """Relations grouped by the body they place (the child), in statement order."""
+        out: dict[str, list[Relation]] = {b.name: [] for b in self.bodies}
+        for r in self.relations:
+            out[r.a[0]].append(r)
+        return out
+
+    def source(self) -> str:
+        return render(self)
+
+
+# --------------------------------------------------------------------------- rendering
+
+def _num(x: float) -> str:
+    if x == int(x) and abs(x) < 1e15:
+        return str(int(x))
+    return repr(float(x))
+
+
+def _vec(v: Iterable[float]) -> str:
+    return ", ".join(_num(c) for c in v)
+
+
+def render(w: Workload) -> str:
+    """The workload as a RAPT program (LANGUAGE.md, version 1)."""
+    out: list[str] = [f"$$ bench workload {w.name}, N = {w.n} bodies (generated by bench/workloads.py)"]
+    for b in w.bodies:
+        out.append(f"{b.name} = BODY/")
+        for f in b.features.values():
+            tail = f", {_num(f.radius)}" if f.radius is not None else ""
+            out.append(f"  {f.name} = {f.kind}/ {_vec(f.origin)}, {_vec(f.axis)}{tail}")
+        out.append("TERBOD")
+    for name in w.fixed:
+        out.append(f"FIX / {name}")
+    for r in w.relations:
+        out.append(f"{r.kind} / {r.a[1]} OF {r.a[0]}, {r.b[1]} OF {r.b[0]}")
+    out.append("FINI")
+    return "\n".join(out) + "\n"
+
+
+def translation(x: float, y: float, z: float) -> np.ndarray:
+    t = np.eye(4)
+    t[:3, 3] = (x, y, z)
+    return t
+
+
+# --------------------------------------------------------------------------- stack
+
+def _stack_body(name: str, lock: str) -> Body:
+    b = Body(name)
+    b.add("BOT", "FACE", (0, 0, 0), (0, 0, -1))
+    b.add("SHAFT", "SHAFT", (0, 0, 0), (0, 0, -1), R_SHAFT)
+    b.add("TOP", "FACE", (0, 0, H), (0, 0, 1))
+    b.add("HOLE", "HOLE", (0, 0, H), (0, 0, 1), R_SHAFT)
+    if lock == "pin":
+        b.add("PIN", "SHAFT", (PIN_X, 0, 0), (0, 0, -1), R_PIN)
+        b.add("PHOLE", "HOLE", (PIN_X, 0, H), (0, 0, 1), R_PIN)
+    elif lock == "side":
+        b.add("SIDE", "FACE", (SIDE_X, 0, 0), (1, 0, 0))
+    return b
+
+
+def stack(n: int, lock: str = "pin") -> Workload:
+    """Coaxial stack of n bodies; lock in {'free', 'pin', 'side'}."""
+    if n < 1:
+        raise ValueError("n >= 1")
+    bodies = [_stack_body(f"B{i}", lock) for i in range(n)]
+    rels: list[Relation] = []
+    for i in range(1, n):
+        c, p = f"B{i}", f"B{i-1}"
+        rels.append(Relation("AGAINST", (c, "BOT"), (p, "TOP")))
+        rels.append(Relation("FITS", (c, "SHAFT"), (p, "HOLE")))
+        if lock == "pin":
+            rels.append(Relation("FITS", (c, "PIN"), (p, "PHOLE")))
+        elif lock == "side":
+            rels.append(Relation("COPLANAR", (c, "SIDE"), (p, "SIDE")))
+    poses = {f"B{i}": translation(0, 0, i * H) for i in range(n)}
+    free = lock == "free"
+    dof = {f"B{i}": (1 if (free and i > 0) else 0) for i in range(n)}
+    name = {"free": "stack-free", "pin": "stack-locked", "side": "stack-side"}[lock]
+    return Workload(name, n, bodies, ["B0"], rels, poses, dof, {"lock": lock})
+
+
+# --------------------------------------------------------------------------- tree
+
+_SLOTS = ((SLOT, SLOT), (-SLOT, SLOT), (-SLOT, -SLOT), (SLOT, -SLOT))
+
+
+def _tree_body(name: str) -> Body:
+    b = Body(name)
+    b.add("BOT", "FACE", (0, 0, 0), (0, 0, -1))
+    b.add("SHAFT", "SHAFT", (0, 0, 0), (0, 0, -1), R_SHAFT)
+    b.add("PIN", "SHAFT", (PIN_X, 0, 0), (0, 0, -1), R_PIN)
+    b.add("TOP", "FACE", (0, 0, H), (0, 0, 1))
+    for k, (sx, sy) in enumerate(_SLOTS):
+        b.add(f"H{k}", "HOLE", (sx, sy, H), (0, 0, 1), R_SHAFT)
+        b.add(f"L{k}", "HOLE", (sx + PIN_X, sy, H), (0, 0, 1), R_PIN)
+    return b
+
+
+def tree(n: int, seed: int = 6) -> Workload:
+    """Branching tree: each body on a random earlier body that still has a free slot."""
+    if n < 1:
+        raise ValueError("n >= 1")
+    rng = random.Random(seed)
+    bodies = [_tree_body(f"T{i}") for i in range(n)]
+    poses = {"T0": translation(0, 0, 0)}
+    open_slots: list[list[int]] = [[0, 1, 2, 3]]   # free slots per body
+    has_room: list[int] = [0]                       # bodies with a free slot
+    rels: list[Relation] = []
+    parent_of: dict[str, str] = {}
+    for i in range(1, n):
+        j = rng.randrange(len(has_room))
+        p = has_room[j]
+        slots = open_slots[p]
+        k = slots.pop(rng.randrange(len(slots)))
+        if not slots:                               # O(1) removal from has_room
+            has_room[j] = has_room[-1]
+            has_room.pop()
+        c, pn = f"T{i}", f"T{p}"
+        rels.append(Relation("AGAINST", (c, "BOT"), (pn, "TOP")))
+        rels.append(Relation("FITS", (c, "SHAFT"), (pn, f"H{k}")))
+        rels.append(Relation("FITS", (c, "PIN"), (pn, f"L{k}")))
+        sx, sy = _SLOTS[k]
+        poses[c] = poses[pn] @ translation(sx, sy, H)
+        parent_of[c] = pn
+        open_slots.append([0, 1, 2, 3])
+        has_room.append(i)
+    dof = {b.name: 0 for b in bodies}
+    return Workload("tree", n, bodies, ["T0"], rels, poses, dof, {"seed": seed, "parent": parent_of})
+
+
+# --------------------------------------------------------------------------- grid
+
+def _brick_body(name: str) -> Body:
+    q = BRICK_L / 4
+    b = Body(name)
+    b.add("BOT", "FACE", (0, 0, 0), (0, 0, -1))
+    b.add("HL", "HOLE", (-q, 0, 0), (0, 0, -1), R_SHAFT)
+    b.add("HR", "HOLE", (q, 0, 0), (0, 0, -1), R_SHAFT)
+    b.add("TOP", "FACE", (0, 0, BRICK_T), (0, 0, 1))
+    b.add("PL", "SHAFT", (-q, 0, BRICK_T), (0, 0, 1), R_SHAFT)
+    b.add("PR", "SHAFT", (q, 0, BRICK_T), (0, 0, 1), R_SHAFT)
+    return b
+
+
+def grid_shape(n: int) -> tuple[int, list[int]]:
+    """Width W of row 0 and the row lengths for n bodies (n - 1 bricks plus BASE)."""
+    bricks = max(1, n - 1)
+    w = 1
+    while w * (w + 1) // 2 < bricks:
+        w += 1
+    rows, left = [], bricks
+    for r in range(w):
+        k = min(w - r, left)
+        rows.append(k)
+        left -= k
+        if left == 0:
+            break
+    return w, rows
+
+
+def grid(n: int) -> Workload:
+    """A pyramid of bricks on a fixed BASE: brick (r, j) rests on (r-1, j) and (r-1, j+1).
+
+    Row 0 has W bricks on BASE's pins; row r has W - r (the last row may be partial).
+    Brick (r, j) is at x = (j + r/2) * BRICK_L, z = r * BRICK_T; BASE's top is at z = 0.
+    """
+    if n < 2:
+        raise ValueError("grid needs n >= 2 (BASE and one brick)")
+    q = BRICK_L / 4
+    w, rows = grid_shape(n)
+    base = Body("BASE")
+    base.add("TOP", "FACE", (0, 0, 0), (0, 0, 1))
+    for j in range(w):
+        x = j * BRICK_L
+        base.add(f"P{j}L", "SHAFT", (x - q, 0, 0), (0, 0, 1), R_SHAFT)
+        base.add(f"P{j}R", "SHAFT", (x + q, 0, 0), (0, 0, 1), R_SHAFT)
+    bodies = [base]
+    poses = {"BASE": np.eye(4)}
+    rels: list[Relation] = []
+    for r, k in enumerate(rows):
+        for j in range(k):
+            name = f"P{r}_{j}"
+            bodies.append(_brick_body(name))
+            poses[name] = translation((j + r / 2) * BRICK_L, 0, r * BRICK_T)
+            if r == 0:
+                rels.append(Relation("AGAINST", (name, "BOT"), ("BASE", "TOP")))
+                rels.append(Relation("FITS", (name, "HL"), ("BASE", f"P{j}L")))
+                rels.append(Relation("FITS", (name, "HR"), ("BASE", f"P{j}R")))
+            else:
+                left, right = f"P{r-1}_{j}", f"P{r-1}_{j+1}"
+                rels.append(Relation("AGAINST", (name, "BOT"), (left, "TOP")))
+                rels.append(Relation("AGAINST", (name, "BOT"), (right, "TOP")))
+                rels.append(Relation("FITS", (name, "HL"), (left, "PR")))
+                rels.append(Relation("FITS", (name, "HR"), (right, "PL")))
+    dof = {b.name: 0 for b in bodies}
+    return Workload("grid", len(bodies), bodies, ["BASE"], rels, poses, dof, {"width": w, "rows": rows})
+
+
+# --------------------------------------------------------------------------- registry
+
+GENERATORS: dict[str, Callable[[int], Workload]] = {
+    "stack-free": lambda n: stack(n, "free"),
+    "stack-locked": lambda n: stack(n, "pin"),
+    "stack-side": lambda n: stack(n, "side"),
+    "tree": tree,
+    "grid": grid,
+}
+
+
+def make(name: str, n: int) -> Workload:
+    try:
+        gen = GENERATORS[name]
+    except KeyError:
+        raise ValueError(f"unknown workload {name!r}; one of {', '.join(WORKLOADS)}") from None
+    return gen(n)
+
+
+# --------------------------------------------------------------------------- checking
+
+@dataclass
+class Check:
+    max_pos_err: float = 0.0        # mm, at the body's feature origins
+    max_rot_err: float = 0.0        # rad (angle of R_true^T R; axis angle for spin-free bodies)
+    dof_mismatch: int = 0           # bodies whose reported dof differs from the expected one
+    missing: int = 0                # bodies without an answer
+    worst: str = ""                 # the body with the largest position error
+
+    def ok(self, tol: float = 1e-6) -> bool:
+        return self.missing == 0 and self.dof_mismatch == 0 and self.max_pos_err <= tol \
+            and self.max_rot_err <= tol
+
+    def as_dict(self) -> dict:
+        return {"max_pos_err": self.max_pos_err, "max_rot_err": self.max_rot_err,
+                "dof_mismatch": self.dof_mismatch, "missing": self.missing, "worst": self.worst}
+
+
+def check(w: Workload, pose_of: Callable[[str], np.ndarray | None],
+          dof_of: Callable[[str], int | None] | None = None) -> Check:
+    """Compare answers with the known poses.
+
+    A body whose expected dof is 0 is compared in full (every feature origin, and the
+    rotation). A body left with freedom (spin about its axis) is compared on the points
+    of its axis and the direction of its z axis only. dof_of=None skips the dof check.
+    """
+    res = Check()
+    probe_cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+    for b in w.bodies:
+        P = pose_of(b.name)
+        if P is None:
+            res.missing += 1
+            continue
+        P = np.asarray(P, dtype=float)
+        T = w.poses[b.name]
+        expect = w.dof[b.name]
+        if dof_of is not None:
+            d = dof_of(b.name)
+            if d is None or int(d) != expect:
+                res.dof_mismatch += 1
+        key = id(b.features)
+        pts = probe_cache.get(key)
+        if pts is None:
+            allp = np.array([f.origin for f in b.features.values()] + [(0.0, 0.0, 0.0)])
+            onaxis = allp[np.hypot(allp[:, 0], allp[:, 1]) < 1e-12]
+            pts = (np.c_[allp, np.ones(len(allp))].T, np.c_[onaxis, np.ones(len(onaxis))].T)
+            probe_cache[key] = pts
+        if expect == 0:
+            X = pts[0]
+            err = float(np.max(np.linalg.norm((P @ X - T @ X)[:3], axis=0)))
+            c = (np.trace(T[:3, :3].T @ P[:3, :3]) - 1) / 2
+            rot = math.acos(max(-1.0, min(1.0, c)))
+        else:
+            X = pts[1]
+            err = float(np.max(np.linalg.norm((P @ X - T @ X)[:3], axis=0)))
+            c = float(np.dot(P[:3, 2], T[:3, 2]))
+            rot = math.acos(max(-1.0, min(1.0, c)))
+        if not np.isfinite(err):
+            err = math.inf
+        if err > res.max_pos_err or (err != err):
+            res.max_pos_err = err
+            res.worst = b.name
+        res.max_rot_err = max(res.max_rot_err, rot)
+    return res
+
+
+def perturbed(w: Workload, seed: int = 1, trans: float = 2.0, angle_deg: float = 5.0) -> dict[str, np.ndarray]:
+    """Starting poses for the numeric peers: the true poses moved by a small random rigid
+    motion (up to `trans` mm per axis, a rotation up to `angle_deg` about a random axis).
+    Fixed bodies start at their true pose."""
+    rng = np.random.default_rng(seed)
+    out = {}
+    fixed = set(w.fixed)
+    for b in w.bodies:
+        T = w.poses[b.name]
+        if b.name in fixed:
+            out[b.name] = T.copy()
+            continue
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        ang = math.radians(angle_deg) * rng.uniform(-1, 1)
+        K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        Rm = np.eye(3) + math.sin(ang) * K + (1 - math.cos(ang)) * K @ K
+        D = np.eye(4)
+        D[:3, :3] = Rm
+        D[:3, 3] = rng.uniform(-trans, trans, size=3)
+        out[b.name] = T @ D
+    return out
+
+
+if __name__ == "__main__":   # print one workload: python bench/workloads.py stack-locked 5
+    import sys
+
+    wl = make(sys.argv[1] if len(sys.argv) > 1 else "stack-locked", int(sys.argv[2]) if len(sys.argv) > 2 else 3)
+    sys.stdout.write(wl.source())
