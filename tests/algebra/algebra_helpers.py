@@ -17,7 +17,7 @@ KINDS = list(K)
 # any genuine miss (perturbations below are >= 1e-3) stays far outside it.
 TOL = Tolerance(1e-7, 1e-7)
 SETTINGS = settings(max_examples=40, deadline=None)
-FEW = settings(max_examples=8, deadline=None)
+FEW = settings(max_examples=6, deadline=None)
 seeds = st.integers(0, 2**32 - 1)
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from . import _vec as V
 from ._vec import Vec
-from .subgroups import Subgroup, SubgroupKind, Subspace
+from .subgroups import IDENTITY, TRANSLATIONS, WHOLE, Subgroup, SubgroupKind, Subspace
 from .tolerance import Tolerance
 
 K = SubgroupKind
@@ -121,7 +121,11 @@ def decompose(L1: Subspace, L2: Subspace, w: Vec, tol: Tolerance) -> tuple[Vec, 
 # -- classification -----------------------------------------------------------------------
 def translation_group(L: Subspace) -> Subgroup:
     d, a = L
-    return Subgroup._fast((K.E, K.TU, K.TP, K.T)[d], a if d in (1, 2) else V.ZERO)
+    if d == 0:
+        return IDENTITY
+    if d == 3:
+        return TRANSLATIONS
+    return Subgroup._fast(K.TU if d == 1 else K.TP, a)
 
 
 def rotation_group(u: Vec, v0: Vec, L: Subspace, tol: Tolerance) -> Subgroup:
@@ -193,7 +197,7 @@ def product_subgroup(H1: Subgroup, H2: Subgroup, tol: Tolerance) -> Subgroup | N
         return translation_group(sub_sum(L1, L2, tol))
     if r1 == 3 or r2 == 3:
         if H1.kind is K.D or H2.kind is K.D:
-            return Subgroup._fast(K.D)
+            return WHOLE
         S, O = (H1, H2) if r1 == 3 else (H2, H1)
         c = S._c
         if O.rot_dim == 0:
@@ -206,7 +210,7 @@ def product_subgroup(H1: Subgroup, H2: Subgroup, tol: Tolerance) -> Subgroup | N
             Ls = _L0 if n <= tol.linear else (2, V.scale(1.0 / n, d))
         if Ls[0] == 0:
             return S
-        return Subgroup._fast(K.D) if Ls[0] == 3 else None
+        return WHOLE if Ls[0] == 3 else None
     if r1 == 1 and r2 == 1:
         u = H1._u
         if not V.parallel(u, H2._u, tol.angular):

@@ -66,7 +66,9 @@ def any_perp(u: Vec) -> Vec:
 
 
 def matvec(m: Mat, v: Vec) -> Vec:
-    return (dot(m[0], v), dot(m[1], v), dot(m[2], v))
+    x, y, z = v
+    a, b, c = m
+    return (a[0] * x + a[1] * y + a[2] * z, b[0] * x + b[1] * y + b[2] * z, c[0] * x + c[1] * y + c[2] * z)
 
 
 def tmatvec(m: Mat, v: Vec) -> Vec:
@@ -83,12 +85,20 @@ def transpose(m: Mat) -> Mat:
 
 
 def matmul(a: Mat, b: Mat) -> Mat:
-    bt = transpose(b)
-    return (
-        (dot(a[0], bt[0]), dot(a[0], bt[1]), dot(a[0], bt[2])),
-        (dot(a[1], bt[0]), dot(a[1], bt[1]), dot(a[1], bt[2])),
-        (dot(a[2], bt[0]), dot(a[2], bt[1]), dot(a[2], bt[2])),
-    )
+    (b00, b01, b02), (b10, b11, b12), (b20, b21, b22) = b
+    rows = []
+    for x, y, z in a:
+        rows.append((x * b00 + y * b10 + z * b20, x * b01 + y * b11 + z * b21, x * b02 + y * b12 + z * b22))
+    return (rows[0], rows[1], rows[2])
+
+
+def matmul_t(a: Mat, b: Mat) -> Mat:
+    """a @ b^T."""
+    b0, b1, b2 = b
+    rows = []
+    for r in a:
+        rows.append((dot(r, b0), dot(r, b1), dot(r, b2)))
+    return (rows[0], rows[1], rows[2])
 
 
 def rot(u: Vec, theta: float) -> Mat:
@@ -115,8 +125,8 @@ def angle(m: Mat) -> float:
 
 
 def angle_between(a: Mat, b: Mat) -> float:
-    """Angle of the rotation a^T b."""
-    return angle(matmul(transpose(a), b))
+    """Angle of the rotation a^T b (= angle of b a^T, which needs no transpose)."""
+    return angle(matmul_t(b, a))
 
 
 def angle_about(m: Mat, u: Vec) -> float:

@@ -26,7 +26,7 @@ def _mul_inv(T: np.ndarray, a: np.ndarray) -> tuple[V.Mat, V.Vec]:
     """T @ a^-1 as (rotation, translation) tuples."""
     RT, tT = split(T)
     Ra, ta = split(a)
-    R = V.matmul(RT, V.transpose(Ra))
+    R = V.matmul_t(RT, Ra)
     return R, V.sub(tT, V.matvec(R, ta))
 
 

@@ -63,7 +63,7 @@ def intersect(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Intersectio
     conditions = 6 - (H1.dim + H2.dim - Kg.dim)
     R1, t1 = split(c1.rep)
     R2, t2 = split(c2.rep)
-    Rd = V.matmul(R2, V.transpose(R1))
+    Rd = V.matmul_t(R2, R1)
     td = V.sub(t2, V.matvec(Rd, t1))
     r, t, ang, lin = solve(H1, H2, Rd, td, tol)
     ok = ang <= tol.angular and lin <= tol.linear

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from enum import Enum
 
 import numpy as np
@@ -107,66 +108,85 @@ def project_onto(L: Subspace, x: Vec) -> Vec:
     return V.perp(x, a)
 
 
-@dataclass(frozen=True, eq=False)
+_KIND_DATA: dict[SubgroupKind, tuple[int, int, int, bool, bool, bool]] = {
+    k: (ROT_DIM[k], L_DIM[k], DIM[k], k in HAS_DIRECTION, k in HAS_POINT, k in HAS_PITCH) for k in K
+}
+
+
+@dataclass(frozen=True, eq=False, init=False)
 class Subgroup:
-    """A displacement subgroup: ``kind`` plus geometric data in one frame."""
+    """A displacement subgroup: ``kind`` plus geometric data in one frame.
+
+    ``Subgroup(kind, direction, point, pitch=0.0)``; ``direction`` and ``point`` read back
+    as read-only float arrays (unit direction; zeros where the kind has no such datum).
+    """
 
     kind: SubgroupKind
-    direction: np.ndarray
-    point: np.ndarray
-    pitch: float = 0.0
-    _u: Vec = field(init=False, repr=False)
-    _c: Vec = field(init=False, repr=False)
+    pitch: float
+    _u: Vec = field(repr=False)
+    _c: Vec = field(repr=False)
+    # per-kind structure cached on the instance: the inner loop then avoids Enum hashing
+    _rd: int = field(repr=False)
+    _ld: int = field(repr=False)
+    _dim: int = field(repr=False)
 
-    def __post_init__(self) -> None:
-        u = tuple(float(x) for x in np.asarray(self.direction, dtype=float).reshape(-1))
-        c = tuple(float(x) for x in np.asarray(self.point, dtype=float).reshape(-1))
+    def __init__(self, kind: SubgroupKind, direction: ArrayLike, point: ArrayLike, pitch: float = 0.0) -> None:
+        if not isinstance(kind, SubgroupKind):
+            raise ValueError(f"not a subgroup kind: {kind!r}")
+        u = tuple(float(x) for x in np.asarray(direction, dtype=float).reshape(-1))
+        c = tuple(float(x) for x in np.asarray(point, dtype=float).reshape(-1))
         if len(u) != 3 or len(c) != 3:
             raise ValueError("direction and point must be 3-vectors")
-        if not all(math.isfinite(x) for x in u + c) or not math.isfinite(self.pitch):
+        pitch = float(pitch)
+        if not all(math.isfinite(x) for x in u + c) or not math.isfinite(pitch):
             raise ValueError("subgroup data must be finite")
-        if self.kind in HAS_DIRECTION:
+        _, _, _, has_dir, has_point, has_pitch = _KIND_DATA[kind]
+        if has_dir:
             n = V.norm(u)  # type: ignore[arg-type]
             if not n > 1e-12:
-                raise ValueError(f"{self.kind.value} needs a non-zero direction")
+                raise ValueError(f"{kind.value} needs a non-zero direction")
             u = (u[0] / n, u[1] / n, u[2] / n)
         else:
             u = V.ZERO
-        if self.kind not in HAS_POINT:
-            c = V.ZERO
-        pitch = float(self.pitch) if self.kind in HAS_PITCH else 0.0
-        object.__setattr__(self, "direction", _ro(u))  # type: ignore[arg-type]
-        object.__setattr__(self, "point", _ro(c))  # type: ignore[arg-type]
-        object.__setattr__(self, "pitch", pitch)
-        object.__setattr__(self, "_u", u)
-        object.__setattr__(self, "_c", c)
+        self._set(kind, u if has_dir else V.ZERO, c if has_point else V.ZERO,  # type: ignore[arg-type]
+                  pitch if has_pitch else 0.0)
+
+    def _set(self, kind: SubgroupKind, u: Vec, c: Vec, pitch: float) -> None:
+        rd, ld, dim, _, _, _ = _KIND_DATA[kind]
+        # Frozen only blocks __setattr__; filling __dict__ directly is the cheap way in.
+        self.__dict__.update(kind=kind, pitch=pitch, _u=u, _c=c, _rd=rd, _ld=ld, _dim=dim)
 
     @classmethod
     def _fast(cls, kind: SubgroupKind, u: Vec = V.ZERO, c: Vec = V.ZERO, pitch: float = 0.0) -> Subgroup:
         """Trusted constructor for the inner loop: u already unit, unused data zero."""
         self = object.__new__(cls)
-        object.__setattr__(self, "kind", kind)
-        object.__setattr__(self, "direction", _ro(u))
-        object.__setattr__(self, "point", _ro(c))
-        object.__setattr__(self, "pitch", pitch)
-        object.__setattr__(self, "_u", u)
-        object.__setattr__(self, "_c", c)
+        self._set(kind, u, c, pitch)
         return self
+
+    @cached_property
+    def direction(self) -> np.ndarray:
+        """Unit axis (R, H, C, T(u), X, Y) or plane normal (T(P), G); zeros otherwise."""
+        return _ro(self._u)
+
+    @cached_property
+    def point(self) -> np.ndarray:
+        """A point on the axis (R, H, C) or the centre (S); zeros otherwise."""
+        return _ro(self._c)
 
     # -- structure -----------------------------------------------------------------
     @property
     def dim(self) -> int:
-        return DIM[self.kind]
+        return self._dim
 
     @property
     def rot_dim(self) -> int:
         """0: no rotation; 1: rotations about ``direction``; 3: all of SO(3)."""
-        return ROT_DIM[self.kind]
+        return self._rd
 
     @property
     def translations(self) -> Subspace:
         """L, the subspace of pure translations in the group."""
-        d = L_DIM[self.kind]
+        d = self._ld
         return (d, self._u if d in (1, 2) else V.ZERO)
 
     @property
@@ -210,7 +230,7 @@ class Subgroup:
     # -- membership and projection ---------------------------------------------------
     def _project(self, R: Mat, t: Vec) -> tuple[Mat, Vec]:
         """Nearest member: nearest allowed rotation (Frobenius), then nearest translation."""
-        rd = self.rot_dim
+        rd = self._rd
         u, c = self._u, self._c
         if rd == 0:
             Rm: Mat = V.IDENTITY
@@ -220,7 +240,7 @@ class Subgroup:
             Rm = V.rot(u, th)
             off = V.sub(c, V.matvec(Rm, c))  # (I - R) c, perpendicular to u
             if self.pitch != 0.0:
-                if L_DIM[self.kind] != 3:
+                if self._ld != 3:
                     # The angle is only known mod 2 pi; the axial travel picks the turn.
                     th += V.TWO_PI * round((V.dot(t, u) / self.pitch - th) / V.TWO_PI)
                 off = V.axpy(self.pitch * th, u, off)
@@ -245,13 +265,18 @@ class Subgroup:
 
     # -- moving it ---------------------------------------------------------------------
     def _conjugate(self, R: Mat, t: Vec) -> Subgroup:
-        u = V.matvec(R, self._u) if self.kind in HAS_DIRECTION else V.ZERO
-        c = V.add(V.matvec(R, self._c), t) if self.kind in HAS_POINT else V.ZERO
-        return Subgroup._fast(self.kind, u, c, self.pitch)
+        kind = self.kind
+        if kind is K.E or kind is K.D or kind is K.T:  # invariant under conjugation
+            return self
+        _, _, _, has_dir, has_point, _ = _KIND_DATA[kind]
+        u = V.matvec(R, self._u) if has_dir else V.ZERO
+        c = V.add(V.matvec(R, self._c), t) if has_point else V.ZERO
+        return Subgroup._fast(kind, u, c, self.pitch)
 
     def conjugate(self, g: np.ndarray) -> Subgroup:
         """g H g^-1: the same subgroup moved by g (its data expressed after g)."""
-        if self.kind is K.E or self.kind is K.D or self.kind is K.T:
+        kind = self.kind
+        if kind is K.E or kind is K.D or kind is K.T:
             return self
         return self._conjugate(*split(g))
 
@@ -293,7 +318,7 @@ _Z = (0.0, 0.0, 0.0)
 
 def identity() -> Subgroup:
     """E = {I}."""
-    return Subgroup(K.E, _Z, _Z)
+    return IDENTITY
 
 
 def translation_line(u: ArrayLike) -> Subgroup:
@@ -323,7 +348,7 @@ def cylinder(point: ArrayLike, u: ArrayLike) -> Subgroup:
 
 def translation_space() -> Subgroup:
     """T: all translations."""
-    return Subgroup(K.T, _Z, _Z)
+    return TRANSLATIONS
 
 
 def planar(normal: ArrayLike) -> Subgroup:
@@ -348,7 +373,13 @@ def schoenflies(u: ArrayLike) -> Subgroup:
 
 def whole() -> Subgroup:
     """D: every displacement."""
-    return Subgroup(K.D, _Z, _Z)
+    return WHOLE
+
+
+# The data-free kinds are shared values (subgroups are immutable).
+IDENTITY = Subgroup(K.E, _Z, _Z)
+TRANSLATIONS = Subgroup(K.T, _Z, _Z)
+WHOLE = Subgroup(K.D, _Z, _Z)
 
 
 __all__ = [
