@@ -53,7 +53,8 @@ class Coset:
 
     def project(self, T: np.ndarray) -> np.ndarray:
         """A member near T: the group member nearest T rep^-1, times rep (exact for members)."""
-        return join(*self.group._project(*_mul_inv(T, self.rep))) @ self.rep
+        P: np.ndarray = join(*self.group._project(*_mul_inv(T, self.rep))) @ self.rep
+        return P
 
     def inverse(self) -> Coset:
         """The set of inverses: rep^-1 H = (rep^-1 H rep) rep^-1."""
@@ -66,7 +67,8 @@ class Coset:
 
     def element(self, params: ArrayLike) -> np.ndarray:
         """group.element(params) @ rep."""
-        return self.group.element(params) @ self.rep
+        x: np.ndarray = self.group.element(params) @ self.rep
+        return x
 
     def describe(self) -> str:
         """Plain English: the group's motion applied after the representative."""

@@ -85,6 +85,8 @@ def intersect(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Intersectio
 def _offset(H: Subgroup, r: Mat, th: float) -> Vec:
     """The translation a member of H with rotation r (angle th) must have, mod H's L."""
     c = H._c
+    if H._rd == 0 or c == V.ZERO:  # no rotation, or about the origin: (I - r) c = 0
+        return V.scale(H.pitch * th, H._u) if H.pitch != 0.0 else V.ZERO
     off = V.sub(c, V.matvec(r, c))
     return V.axpy(H.pitch * th, H._u, off) if H.pitch != 0.0 else off
 
@@ -97,6 +99,8 @@ def solve(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tuple
         return _two_full(H1, H2, Rd, td, tol)
     th1 = th2 = 0.0
     ang = 0.0
+    L1, L2 = H1.translations, H2.translations
+    Ls = sub_sum(L1, L2, tol)
     if k1 == 0 and k2 == 0:
         r1 = r2 = V.IDENTITY
         ang = V.angle(Rd)
@@ -124,10 +128,8 @@ def solve(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tuple
         th1 = V.angle_about(M, u1)
         r1 = V.rot(u1, th1)
         ang = V.angle_between(r1, M)
-    else:
-        r1, th1, r2, th2, ang = _family(H1, H2, Rd, td, tol)
-    L1, L2 = H1.translations, H2.translations
-    Ls = sub_sum(L1, L2, tol)
+    else:  # rotations about one direction on both sides (parallel axes, or S / D)
+        r1, th1, r2, th2, ang = _family(H1, H2, Rd, td, Ls, tol)
     off1 = _offset(H1, r1, th1)
     off2 = _offset(H2, r2, th2)
     e = V.add(V.sub(V.matvec(r2, td), off1), off2)
@@ -136,7 +138,8 @@ def solve(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tuple
     return r1, V.add(off1, l1), ang, V.norm(rem)
 
 
-def _family(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tuple[Mat, float, Mat, float, float]:
+def _family(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, Ls: Subspace,
+            tol: Tolerance) -> tuple[Mat, float, Mat, float, float]:
     """Rotations about one direction u on both sides: one angle is free; fix it.
 
     The translation condition reads y + rot(u, t) x + q t u ∈ L1 + L2; L1 + L2 is one of
@@ -166,7 +169,6 @@ def _family(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tup
         x = V.sub(V.add(td, V.matvec(Rd, c1)), c2)
         y = V.sub(c2, c1)
         q = p2
-    Ls = sub_sum(H1.translations, H2.translations, tol)
     u_active = Ls[0] in (0, 2)   # u not in L1 + L2
     perp_active = Ls[0] in (0, 1)  # u-perp not in L1 + L2
     # The perpendicular part fixes t mod 2 pi; then the screws' turns (_best_turns) fit

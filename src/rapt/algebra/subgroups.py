@@ -142,13 +142,13 @@ class Subgroup:
             raise ValueError("subgroup data must be finite")
         _, _, _, has_dir, has_point, has_pitch = _KIND_DATA[kind]
         if has_dir:
-            n = V.norm(u)  # type: ignore[arg-type]
+            n = V.norm(u)
             if not n > 1e-12:
                 raise ValueError(f"{kind.value} needs a non-zero direction")
             u = (u[0] / n, u[1] / n, u[2] / n)
         else:
             u = V.ZERO
-        self._set(kind, u if has_dir else V.ZERO, c if has_point else V.ZERO,  # type: ignore[arg-type]
+        self._set(kind, u if has_dir else V.ZERO, c if has_point else V.ZERO,
                   pitch if has_pitch else 0.0)
 
     def _set(self, kind: SubgroupKind, u: Vec, c: Vec, pitch: float) -> None:

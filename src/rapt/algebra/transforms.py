@@ -90,7 +90,8 @@ def inverse(T: np.ndarray) -> np.ndarray:
 
 def compose(A2B: np.ndarray, B2C: np.ndarray) -> np.ndarray:
     """A2C from A2B and B2C, i.e. ``B2C @ A2B``."""
-    return B2C @ A2B
+    A2C: np.ndarray = B2C @ A2B
+    return A2C
 
 
 def _so3_exp(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -133,7 +134,8 @@ def rotation_log(R: np.ndarray) -> np.ndarray:
     u /= np.linalg.norm(u)
     if float(u @ vee) < 0.0:
         u = -u
-    return u * t
+    w: np.ndarray = u * t
+    return w
 
 
 def log(T: np.ndarray) -> np.ndarray:
