@@ -49,15 +49,17 @@ def main() -> None:
         out.update(n=w.n, relations=w.n_relations, source_bytes=len(text))
         gc.collect()
         base = maxrss_kib()
-        calls, timings = [], []
+        calls, timings, cpus = [], [], []
         spent = 0.0
         solved = None
         for _ in range(max(1, a.repeat)):
             solved = None
             gc.collect()
+            c0 = time.process_time()
             t0 = time.perf_counter()
             solved = solve_source(text, f"{a.workload}-{a.n}.rapt")
             t1 = time.perf_counter()
+            cpus.append(time.process_time() - c0)
             calls.append(t1 - t0)
             timings.append(dict(solved.timing))
             spent += t1 - t0
@@ -66,6 +68,8 @@ def main() -> None:
         peak = maxrss_kib()
         out.update(times=calls, timings=timings, base_rss_kib=base, peak_rss_kib=peak)
         out["time_median"] = median(calls)
+        out["cpu_times"] = cpus
+        out["cpu_median"] = median(cpus)
         out["solve_median"] = median([t.get("solve_s", float("nan")) for t in timings])
         out["parse_median"] = median([t.get("parse_s", float("nan")) for t in timings])
         out["check_median"] = median([t.get("check_s", float("nan")) for t in timings])

@@ -55,7 +55,7 @@ QUICK_PEER_MAX_N = {"slvs-one": 1000, "slvs-seq": 1000, "cadquery": 100}
 PEER_WHY = {
     "slvs-one": "SolveSpace refuses more than 2048 unknowns (7 per body) in one group",
     "slvs-seq": "size cap",
-    "cadquery": "IPOPT on all bodies at once: about 23 s and 2.75 GB at N = 1000 (DESIGN.md)",
+    "cadquery": "IPOPT on all bodies at once (DESIGN.md: 23 s, 2.75 GB at N=1000)",
 }
 
 
@@ -90,7 +90,7 @@ def run_child(cmd: list[str], timeout: float, stdout_path: str | None = None, en
     stderr = err_f.read().decode("utf-8", "replace")
     out_f.close()
     err_f.close()
-    return {"wall": wall, "rc": p.returncode, "maxrss_kib": ru.ru_maxrss, "stdout": stdout,
+    return {"wall": wall, "cpu": ru.ru_utime + ru.ru_stime, "rc": p.returncode, "maxrss_kib": ru.ru_maxrss, "stdout": stdout,
             "stderr": stderr, "timed_out": killed.is_set()}
 
 
@@ -114,7 +114,7 @@ def rapt_command() -> list[str]:
 def measure_cli(w: W.Workload, path: str, repeat: int, budget: float, timeout: float) -> dict:
     cmd = rapt_command() + ["solve", path, "--format", "json"]
     res = {"engine": "rapt-cli", "workload": w.name, "n": w.n, "relations": w.n_relations,
-           "times": [], "solve_times": [], "rss_kib": [], "command": " ".join(cmd)}
+           "times": [], "cpu_times": [], "solve_times": [], "rss_kib": [], "command": " ".join(cmd)}
     spent = 0.0
     last = None
     for _ in range(max(1, repeat)):
@@ -124,6 +124,7 @@ def measure_cli(w: W.Workload, path: str, repeat: int, budget: float, timeout: f
             return res
         last = r
         res["times"].append(r["wall"])
+        res["cpu_times"].append(r["cpu"])
         res["rss_kib"].append(r["maxrss_kib"])
         try:
             doc = json.loads(r["stdout"])
@@ -163,6 +164,7 @@ def measure_cli(w: W.Workload, path: str, repeat: int, budget: float, timeout: f
         res["note"] = (f"max position error {chk.max_pos_err:.3g} mm at {chk.worst}, "
                        f"{chk.dof_mismatch} dof mismatches, {chk.missing} missing")
     res["time_median"] = statistics.median(res["times"])
+    res["cpu_median"] = statistics.median(res["cpu_times"])
     res["solve_median"] = _nanmedian(res["solve_times"])
     res["peak_rss_kib"] = max(res["rss_kib"])
     return res
@@ -244,8 +246,8 @@ def fmt_ratio(a, b) -> str:
     return f"{r:.0f}x" if r >= 10 else f"{r:.2g}x"
 
 
-COLS = ("workload", "N", "engine", "time", "solve", "peak mem", "per body", "max err mm",
-        "status", "peer/rapt solve", "peer/rapt total")
+COLS = ("workload", "N", "engine", "time", "cpu", "solve", "peak mem", "per body", "max err mm",
+        "status", "peer/rapt solve", "peer/rapt cpu")
 
 
 def table_rows(results: list[dict]) -> list[list[str]]:
@@ -257,12 +259,13 @@ def table_rows(results: list[dict]) -> list[list[str]]:
         tm = r.get("time_median")
         sv = r.get("solve_median")
         if eng == "rapt-cli":
-            mem = r.get("peak_rss_kib")
+            memtxt = fmt_mem(r.get("peak_rss_kib"))
+        elif eng == "rapt-api" and r.get("tracemalloc_peak_bytes"):
+            memtxt = "+" + fmt_mem(r["tracemalloc_peak_bytes"] / 1024) + " tm"
         elif r.get("peak_rss_kib") is not None:
-            mem = r["peak_rss_kib"] - r.get("base_rss_kib", 0)
+            memtxt = "+" + fmt_mem(r["peak_rss_kib"] - r.get("base_rss_kib", 0))
         else:
-            mem = None
-        memtxt = fmt_mem(mem) if eng == "rapt-cli" else (("+" + fmt_mem(mem)) if mem is not None else "-")
+            memtxt = "-"
         per = fmt_t(tm / n) if (tm is not None and n) else "-"
         status = r.get("status", "?")
         if status not in ("ok",):
@@ -273,9 +276,10 @@ def table_rows(results: list[dict]) -> list[list[str]]:
             a = api.get((r.get("workload"), n))
             if a is not None and r.get("status") in ("ok", "wrong"):
                 ratio_s = fmt_ratio(sv, a.get("solve_median"))
-                ratio_t = fmt_ratio(tm, a.get("time_median"))
+                ratio_t = fmt_ratio(r.get("cpu_median"), a.get("cpu_median"))
         err = r.get("max_pos_err")
-        rows.append([r.get("workload", "?"), str(n if n is not None else "?"), eng, fmt_t(tm), fmt_t(sv),
+        rows.append([r.get("workload", "?"), str(n if n is not None else "?"), eng, fmt_t(tm),
+                     fmt_t(r.get("cpu_median")), fmt_t(sv),
                      memtxt, per, fmt_err(err), status, ratio_s, ratio_t])
     return rows
 
@@ -291,7 +295,7 @@ def render_table(results: list[dict]) -> str:
     def line(cells):
         parts = []
         for i, c in enumerate(cells):
-            if i in (8,):   # status: free text, padded to a moderate width
+            if i in (9,):   # status: free text, padded to a moderate width
                 parts.append(c[:70].ljust(max(6, min(widths[i], 24))))
             elif i >= len(cells) - 2:
                 parts.append(c.rjust(len(COLS[i])))
@@ -579,8 +583,11 @@ def main(argv=None) -> int:
     if mem:
         text += ["", "rapt-api memory per relation (peak minus the interpreter with rapt imported):", mem]
     text += ["", "time: median wall time per run (rapt-cli: the whole process; rapt-api: solve_source; "
-                 "peers: build + solve). solve: rapt's timing.solve_s; the peers' solve call.",
-             "peak mem: rapt-cli the child's ru_maxrss; others the growth of ru_maxrss over the worker's baseline.",
+                 "peers: build + solve); cpu: the same runs' CPU time (user + system).",
+             "solve: rapt's timing.solve_s (wall); the peers' solve call (wall). "
+             "peer/rapt solve: the two solve columns; peer/rapt cpu: peer cpu against rapt-api cpu.",
+             "peak mem: rapt-cli the child's ru_maxrss; rapt-api the tracemalloc peak of solve_source (tm) or the growth "
+             "of ru_maxrss; peers the growth of ru_maxrss over the worker's baseline.",
              "max err: largest distance (mm) between a feature origin as solved and as built, over all bodies."]
     report = "\n".join(text)
     print()

@@ -134,12 +134,15 @@ def run(workload: str, n: int, mode: str = "solve", repeat: int = 1, budget: flo
     _build(cq, wu, W.perturbed(wu, seed=seed)).solve()
     spent = 0.0
     assy = None
+    out["cpu_times"] = []
     for k in range(max(1, repeat)):
+        c0 = time.process_time()
         t0 = time.perf_counter()
         assy = _build(cq, w, start)
         t1 = time.perf_counter()
         assy.solve()
         t2 = time.perf_counter()
+        out["cpu_times"].append(time.process_time() - c0)
         out["build_times"].append(t1 - t0)
         out["solve_times"].append(t2 - t1)
         out["times"].append(t2 - t0)
@@ -161,6 +164,7 @@ def run(workload: str, n: int, mode: str = "solve", repeat: int = 1, budget: flo
         out["note"] = f"IPOPT: {out['solver_flag']}; max position error {chk.max_pos_err:.3g} mm at {chk.worst}"
     out["time_median"] = median(out["times"])
     out["solve_median"] = median(out["solve_times"])
+    out["cpu_median"] = median(out["cpu_times"])
     return out
 
 

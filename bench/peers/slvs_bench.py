@@ -245,9 +245,13 @@ def run(workload: str, n: int, mode: str = "seq", repeat: int = 3, budget: float
     poses = {}
     flag = 0
     dof = -1
+    out["cpu_times"] = []
+    out["solve_cpu_times"] = []
     for k in range(max(1, repeat)):
         fn = _solve_one if mode == "one" else _solve_seq
+        c0 = time.process_time()
         b, sv, poses, flag, dof = fn(s, w, start)
+        out["cpu_times"].append(time.process_time() - c0)
         out["build_times"].append(b)
         out["solve_times"].append(sv)
         out["times"].append(b + sv)
@@ -268,6 +272,7 @@ def run(workload: str, n: int, mode: str = "seq", repeat: int = 3, budget: float
         out["note"] = f"solver: {FLAGS.get(flag, flag)}; max position error {chk.max_pos_err:.3g} mm at {chk.worst}"
     out["time_median"] = median(out["times"])
     out["solve_median"] = median(out["solve_times"])
+    out["cpu_median"] = median(out["cpu_times"])
     return out
 
 
