@@ -539,6 +539,10 @@ def main(argv=None) -> int:
                     record({"engine": "rapt-api", "status": "n/a", "note": "rapt does not solve yet"}, wl, w.n)
                 else:
                     why_skip = predicted_skip(wl, "rapt-api", w.n, a.timeout)
+                    cli = results[-1] if (results and results[-1].get("engine") == "rapt-cli"
+                                          and results[-1].get("n") == w.n) else None
+                    if cli is not None and cli.get("status") == "timeout":
+                        why_skip = f"skipped: rapt solve timed out at this N ({a.timeout:.0f} s)"
                     if why_skip:
                         record({"engine": "rapt-api", "status": "skipped", "note": why_skip}, wl, w.n)
                     else:
@@ -546,7 +550,7 @@ def main(argv=None) -> int:
                                   "--repeat", str(repeat), "--budget", str(budget)]
                         if a.no_tracemalloc or w.n > 10000:
                             script.append("--no-tracemalloc")
-                        record(measure_worker(script, "rapt-api", 2.5 * a.timeout + budget), wl, w.n)
+                        record(measure_worker(script, "rapt-api", 2 * a.timeout + budget), wl, w.n)
             for eng in peers:
                 ok, msg = avail[eng]
                 if not ok:
