@@ -93,8 +93,13 @@ def _solve(problem: Problem, seeds: dict[int, np.ndarray], x0: np.ndarray):  # -
 
     if nrows == 0:
         return x0, 0.0, fun
-    sol = least_squares(fun, x0, jac_sparsity=pattern, method="trf", xtol=1e-15, ftol=1e-15, gtol=1e-15,
-                        max_nfev=200 * max(1, len(x0)))
+    sol = least_squares(fun, x0, jac_sparsity=pattern, method="trf", x_scale="jac",
+                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=100 + 20 * len(x0))
+    x = sol.x
+    if float(np.max(np.abs(sol.fun))) < 1e-5:
+        # polish: Gauss-Newton with central differences, to the last digits
+        sol = least_squares(fun, x, jac_sparsity=pattern, jac="3-point", method="trf",
+                            xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=20)
     return sol.x, float(np.max(np.abs(fun(sol.x)))) if nrows else 0.0, fun
 
 
@@ -146,29 +151,36 @@ def solve_residue(model: Model, net: Network, red: Reduction, solution: Solution
     seeds = {r: solution.pose(net.nodes[r].body, net.nodes[r].situation) for r in problem.roots}
     n = 6 * len(problem.roots)
     rng = np.random.default_rng(12345)
-    starts = [np.zeros(n)]
-    for _ in range(max(0, options_starts(options) - 1)):
-        x = rng.normal(0.0, 0.6, n)
-        starts.append(x)
-    found: list[tuple[np.ndarray, dict[Key, np.ndarray]]] = []
-    best = (np.inf, None)
-    fun = None
     keys = list(problem.inst)
-    for x0 in starts:
-        x, err, fun = _solve(problem, seeds, x0)
-        if err < best[0]:
-            best = (err, x)
+    found: list[tuple[np.ndarray, dict[Key, np.ndarray]]] = []
+    best = np.inf
+
+    def attempt(x0: np.ndarray):  # type: ignore[no-untyped-def]
+        nonlocal best
+        x, err, f = _solve(problem, seeds, x0)
+        best = min(best, err)
         if err <= _RESIDUAL_TOL * 10:
             poses = problem.poses(x, seeds)
             if all(_distance(poses, p, keys, scale) > 1e-6 for _, p in found):
                 found.append((x, poses))
+        return f
+
+    fun = attempt(np.zeros(n))
+    starts = options_starts(options)
+    # more starts when the first failed (to find any solution) or when the solution is
+    # isolated (to find the other discrete branches); a continuum needs no more
+    isolated = False
+    if found:
+        isolated = all(b.shape[0] == 0 for b in _null_space_dof(fun, found[0][0], problem).values())
+    if not found or isolated:
+        for _ in range(starts - 1):
+            attempt(rng.normal(0.0, 0.8, n))
     if not found:
-        _report_conflict(model, problem, seeds, diags, best[0])
+        _report_conflict(model, problem, seeds, diags, best)
         return solution
     assert fun is not None
     x, _ = found[0]
     dof_basis = _null_space_dof(fun, x, problem)
-    isolated = all(b.shape[0] == 0 for b in dof_basis.values())
     branches = found if isolated else found[:1]
     reference = {k: (solution.pose(*k)) for k in keys}
     order = sorted(range(len(branches)), key=lambda i: _distance(branches[i][1], _reference(model, reference), keys, scale))
@@ -204,6 +216,8 @@ def _rebuild(model, net, red, solution: Solution, problem: Problem, poses, dof_b
                 d = basis.shape[0]
                 bodies[name] = replace(p, pose=poses[key], dof=d, method=Method.NUMERIC,
                                        freedom=describe_twists(basis), twists=basis)
+            elif p.method is Method.UNRESOLVED:
+                bodies[name] = replace(p, method=Method.SYMBOLIC)
             else:
                 bodies[name] = p
         situations.append(SituationResult(s.index, s.name, bodies))

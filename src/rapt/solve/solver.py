@@ -70,7 +70,7 @@ def solve_symbolic(
             fr: Freedom = free[root] if root != WORLD else Freedom(0, "none: fully determined", np.zeros((0, 6)))
             method = Method.UNRESOLVED if unsettled else Method.SYMBOLIC
             bodies[name] = Placement(name, sit.index, poses[(name, sit.index)], fr.dof,
-                                     fr.description if not unsettled else "unknown: not solved", method, fr.twists)
+                                     fr.description, method, fr.twists)
         situations.append(SituationResult(sit.index, sit.name, bodies))
     solution = Solution(situations)
     for v in bad:
