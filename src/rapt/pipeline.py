@@ -65,12 +65,13 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
     from rapt.solve.solver import model_scale, report_residue, solve_symbolic
 
     options = options or SolveOptions()
-    tol = DEFAULT_TOL.scaled(model_scale(model))
+    scale = model_scale(model)
+    tol = DEFAULT_TOL.scaled(scale)
     network = build_network(model)
     reduction = reduce_network(network, diags, max_cycle=options.max_cycle, tol=tol)
     if diags.has_errors:
         return None
-    solution, residue = solve_symbolic(model, network, reduction, diags, tol, explain=options.explain)
+    solution, residue = solve_symbolic(model, network, reduction, diags, tol, scale, explain=options.explain)
     if residue.nodes and options.numeric:
         from rapt.solve.numeric import solve_residue
 

@@ -40,14 +40,25 @@ class State:
     redundant: list[Source] = field(default_factory=list)
     deferred: list[Link] = field(default_factory=list)  # tied links the rules could not fold
     counts: Counter[str] = field(default_factory=Counter)
+    # path compression for root(): node -> (an ancestor, node2ancestor); never stale,
+    # since an ancestor absorbed later is followed further
+    _shortcut: dict[int, tuple[int, np.ndarray]] = field(default_factory=dict)
 
     def root(self, node: int) -> tuple[int, np.ndarray | None]:
         """The surviving node that `node` was folded into, and node2root (None = identity)."""
+        start = node
         T: np.ndarray | None = None
-        while node in self.absorbed:
-            ab = self.absorbed[node]
-            T = ab.node2into if T is None else ab.node2into @ T
-            node = ab.into
+        while True:
+            hop = self._shortcut.get(node)
+            if hop is None:
+                ab = self.absorbed.get(node)
+                if ab is None:
+                    break
+                hop = (ab.into, ab.node2into)
+            node = hop[0]
+            T = hop[1] if T is None else hop[1] @ T
+        if T is not None and start != node:
+            self._shortcut[start] = (node, T)
         return node, T
 
     def touch(self, link: Link) -> None:

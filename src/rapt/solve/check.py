@@ -41,9 +41,11 @@ class Violation:
     bodies: tuple[str, ...]
 
 
-def statement_terms(model: Model) -> list[Term]:
+def statement_terms(model: Model, *, relations: bool = True, still: bool = True) -> list[Term]:
+    """Every statement as a term; `relations`/`still` False leave out the relations
+    or the bodies that stay put (for callers that check those in bulk)."""
     terms: list[Term] = []
-    for i, r in enumerate(model.relations):
+    for i, r in enumerate(model.relations if relations else ()):
         line, col = r.span.line, r.span.column
         if r.kind is RelationKind.FIX_BODY:
             assert r.body is not None
@@ -65,7 +67,7 @@ def statement_terms(model: Model) -> list[Term]:
             for c in sorted(moving - {act.body}):
                 terms.append(Term(line, col, f"{c} carried by {act.body} during: {act.text}",
                                   ((act.body, k), (c, k), (act.body, k + 1), (c, k + 1)), R.grip_residual))
-        for b in model.bodies:
+        for b in model.bodies if still else ():
             if b not in moving:
                 terms.append(Term(line, col, f"{b} stays put during: {act.text}", ((b, k), (b, k + 1)),
                                   R.identity_residual))

@@ -10,7 +10,8 @@ from rapt.diagnostics import Code, Diagnostics, Span
 from rapt.model import Model
 from rapt.network.graph import WORLD, Network
 from rapt.reduce import Reduction
-from rapt.solve.check import Violation, violations
+from rapt.solve.batch_check import batched_violations
+from rapt.solve.check import Violation
 from rapt.solve.freedom import Freedom, compute_freedoms
 from rapt.solve.placement import instance_pose, place_nodes
 from rapt.solve.result import Method, Placement, SituationResult, Solution
@@ -21,9 +22,8 @@ def model_scale(model: Model) -> float:
     m = 1.0
     for body in model.bodies.values():
         for f in body.features.values():
-            m = max(m, float(np.max(np.abs(f.feature2body[:3, 3]))))
-            if f.radius is not None:
-                m = max(m, f.radius)
+            x, y, z = f.feature2body[:3, 3].tolist()
+            m = max(m, abs(x), abs(y), abs(z), f.radius or 0.0)
     for a in model.actions:
         if a.amount is not None:
             m = max(m, abs(a.amount))
@@ -41,13 +41,13 @@ class Residue:
 
 
 def solve_symbolic(
-    model: Model, net: Network, red: Reduction, diags: Diagnostics, tol: Tolerance, *, explain: str | None = None
+    model: Model, net: Network, red: Reduction, diags: Diagnostics, tol: Tolerance, scale: float, *,
+    explain: str | None = None,
 ) -> tuple[Solution, Residue]:
-    scale = model_scale(model)
     placed = place_nodes(net, red, tol)
     free = compute_freedoms(net, placed, tol, scale)
     poses = {key: instance_pose(placed, red, n) for key, n in net.node_of.items()}
-    bad = violations(model, poses, scale)
+    bad = batched_violations(model, poses, scale)
     residue = Residue(set(), bad, [nc.relation for nc in net.non_coset], placed.component)
     unsettled_bodies: set[str] = set()
     for v in bad:
