@@ -60,6 +60,19 @@ CLOSING_KINDS = ("against", "fits", "coplanar", "coaxial", "parlel", "fix",
 
 @dataclass
 class GeneratedTask:
+    """A generated program and what is known about it by construction.
+
+    true_poses: every (body, situation) -> 4x4 body2world at which every statement holds.
+    expected_dof: DOF where known by construction (rigid instances 0, untouched bodies 6,
+      single joints on rigid parents their table DOF, coaxial stacks 0/1); else absent.
+    unique: instances whose true pose is the only one satisfying the program (rigid through
+      coset relations and determinate motions), so a solver must return exactly it.
+    conflict_lines (inconsistent tasks): the perturbed relation plus the joints on the tree
+      path between its two bodies; these lines conflict on their own, and in a single-situation
+      task every minimal conflicting set contains perturbed_line and lies inside them.
+    model: the same program as a Model built without the parser (spans = source lines).
+    """
+
     source: str
     true_poses: dict[Instance, np.ndarray]
     expected_dof: dict[Instance, int]          # only where known by construction
