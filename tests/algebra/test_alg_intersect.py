@@ -5,7 +5,7 @@ import itertools
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import example, given, strategies as st
 
 from rapt.algebra import relations as rel
 from rapt.algebra import subgroups as sg
@@ -89,6 +89,7 @@ def test_perturbed_pairs_are_inconsistent_exactly_when_conditions_fail(
 
 @SETTINGS
 @given(seed=seeds)
+@example(seed=38174)  # Y in Y: the turn search once took 8 turns where 0 fitted as well
 def test_when_c1_lies_inside_c2_the_result_is_c1_with_its_rep(seed: int) -> None:
     rng = np.random.default_rng(seed)
     H2 = random_group(KINDS[rng.integers(len(KINDS))], rng)

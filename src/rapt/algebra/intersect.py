@@ -25,6 +25,7 @@ from .subgroups import Subgroup, SubgroupKind, Subspace, join, split
 from .tolerance import DEFAULT_TOL, Tolerance
 
 K = SubgroupKind
+_TURNS = sorted(range(-8, 9), key=abs)  # 0, -1, 1, -2, 2, ...
 
 
 @dataclass(frozen=True, eq=False)
@@ -222,7 +223,7 @@ def _best_turns(H1: Subgroup, H2: Subgroup, Ls: Subspace, e: Vec, off1: Vec,
             k2 = round((n1 * b2 - g12 * b1) / det)
         else:  # both along one line: a short search over H1's turns
             best = V.norm(a)
-            for j in range(-8, 9):
+            for j in _TURNS:  # fewest turns of H1 first: a tie keeps c1's representative
                 aj = V.axpy(float(j), gq1, a)
                 m = round(-V.dot(aj, gq2) / n2)
                 nj = V.norm(V.axpy(float(m), gq2, aj))
