@@ -62,7 +62,7 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
     from rapt.algebra.tolerance import DEFAULT_TOL
     from rapt.network.build import build_network
     from rapt.reduce.engine import reduce_network
-    from rapt.solve.solver import model_scale, report_residue, solve_symbolic
+    from rapt.solve.solver import model_scale, report_residue, solve_symbolic, with_attached_freedom
 
     options = options or SolveOptions()
     scale = model_scale(model)
@@ -76,6 +76,7 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
         from rapt.solve.numeric import solve_residue
 
         solution = solve_residue(model, network, reduction, solution, residue, diags, options)
+        solution = with_attached_freedom(solution, network, reduction, residue)
     if diags.has_errors:
         return None
     report_residue(solution, diags)

@@ -87,7 +87,8 @@ def batched_violations(model: Model, poses: Poses, scale: float, tol: float = 1e
     sizes = _relation_sizes(model, poses) if model.relations else np.zeros(0)
     for i in np.nonzero(sizes > lim)[0]:
         r = model.relations[int(i)]
-        out.append(Violation(r.span.line, r.text, float(sizes[i]), tuple(sorted(set(r.bodies)))))
+        out.append(Violation(r.span.line, r.text, float(sizes[i]), tuple(sorted(set(r.bodies))),
+                             tuple((b, r.situation) for b in r.bodies)))
     # bodies that stay put, batched; actions and grasps one by one
     periods = grasp_periods(model)
     still0, still1, still_meta = [], [], []
@@ -104,9 +105,10 @@ def batched_violations(model: Model, poses: Poses, scale: float, tol: float = 1e
         s = np.maximum(np.max(np.abs(P1[:, :3, 3] - P0[:, :3, 3]), axis=1), _rot_defect(P0[:, :3, :3], P1[:, :3, :3]))
         for j in np.nonzero(s > lim)[0]:
             act, b = still_meta[int(j)]
-            out.append(Violation(act.span.line, f"{b} stays put during: {act.text}", float(s[j]), (b,)))
+            out.append(Violation(act.span.line, f"{b} stays put during: {act.text}", float(s[j]), (b,),
+                             ((b, act.situation), (b, act.situation + 1))))
     for t in statement_terms(model, relations=False, still=False):
         res = t.residual(poses)
         if res.size and float(np.max(np.abs(res))) > lim:
-            out.append(Violation(t.line, t.text, float(np.max(np.abs(res))), tuple(sorted({k[0] for k in t.keys}))))
+            out.append(Violation(t.line, t.text, float(np.max(np.abs(res))), tuple(sorted({k[0] for k in t.keys})), t.keys))
     return out

@@ -39,6 +39,7 @@ class Violation:
     text: str
     size: float
     bodies: tuple[str, ...]
+    keys: tuple[Key, ...] = ()      # the body instances of the statement
 
 
 def statement_terms(model: Model, *, relations: bool = True, still: bool = True) -> list[Term]:
@@ -84,5 +85,5 @@ def violations(model: Model, poses: Poses, scale: float, tol: float = 1e-7,
         if res.size:
             size = float(np.max(np.abs(res)))
             if size > lim:
-                out.append(Violation(t.line, t.text, size, tuple(sorted({k[0] for k in t.keys}))))
+                out.append(Violation(t.line, t.text, size, tuple(sorted({k[0] for k in t.keys})), t.keys))
     return out

@@ -1,19 +1,20 @@
 """From the reduced network to the Solution: place, measure freedom, check, hand on the residue."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from rapt.algebra.tolerance import Tolerance
-from rapt.diagnostics import Code, Diagnostics, Span
+from rapt.diagnostics import Code, Diagnostics
 from rapt.model import Model
 from rapt.network.graph import WORLD, Network
 from rapt.reduce import Reduction
 from rapt.solve.batch_check import batched_violations
 from rapt.solve.check import Violation
-from rapt.solve.freedom import Freedom, compute_freedoms
-from rapt.solve.placement import instance_pose, place_nodes
+from rapt.solve.blocks import residue_nodes
+from rapt.solve.freedom import Freedom, _orth as orthonormal_twists, compute_freedoms, describe_twists
+from rapt.solve.placement import Placed, instance_pose, place_nodes
 from rapt.solve.result import Method, Placement, SituationResult, Solution
 
 
@@ -34,10 +35,51 @@ def model_scale(model: Model) -> float:
 class Residue:
     """What the symbolic stage could not finish."""
 
-    nodes: set[int]                 # component roots whose poses are not settled
+    nodes: set[int]                 # surviving nodes to solve numerically
     statements: list[Violation]     # statements not satisfied by the symbolic placement
     non_coset: list[int]            # indices of relations that are no coset
-    component_of: dict[int, int]    # surviving node -> its component's root
+    component_of: dict[int, int]    # node -> itself (the numeric back end's view of `nodes`)
+    attach: dict[int, np.ndarray]   # node -> world twists its fixed world-side neighbour may still make
+
+
+def _residue(net: Network, red: Reduction, placed: Placed, free: dict[int, Freedom],
+             bad: list[Violation]) -> set[int]:
+    adj: dict[int, set[int]] = {n: set(net.adj[n]) for n in placed.pose}
+    pairs: set[tuple[int, int]] = set()
+    single: set[int] = set()
+
+    def mark(keys: tuple[tuple[str, int], ...]) -> None:
+        roots = sorted({red.root(net.node_of[k])[0] for k in keys})
+        if len(roots) == 1:
+            single.add(roots[0])
+        for i, a in enumerate(roots):
+            for b in roots[i + 1:]:
+                pairs.add((a, b))
+
+    for v in bad:
+        mark(v.keys)
+    for nc in net.non_coset:
+        a, b = red.root(nc.a)[0], red.root(nc.b)[0]
+        if a != b:
+            adj[a].add(b)
+            adj[b].add(a)
+        mark(((net.nodes[nc.a].body, net.nodes[nc.a].situation), (net.nodes[nc.b].body, net.nodes[nc.b].situation)))
+    single.discard(WORLD)
+    nodes = residue_nodes(adj, pairs, single, placed.parent)
+    nodes.discard(WORLD)
+    return nodes
+
+
+def _attach(nodes: set[int], placed: Placed, free: dict[int, Freedom]) -> dict[int, np.ndarray]:
+    """For each numeric node, the freedom of the nearest settled node on its world side."""
+    out: dict[int, np.ndarray] = {}
+    for n in nodes:
+        a = placed.parent.get(n)
+        while a is not None and a in nodes:
+            a = placed.parent.get(a)
+        if a is not None and a != WORLD and a in free:
+            out[n] = free[a].twists
+    return out
 
 
 def solve_symbolic(
@@ -48,27 +90,17 @@ def solve_symbolic(
     free = compute_freedoms(net, placed, tol, scale)
     poses = {key: instance_pose(placed, red, n) for key, n in net.node_of.items()}
     bad = batched_violations(model, poses, scale)
-    residue = Residue(set(), bad, [nc.relation for nc in net.non_coset], placed.component)
-    unsettled_bodies: set[str] = set()
-    for v in bad:
-        unsettled_bodies.update(v.bodies)
-    for nc in net.non_coset:
-        for n in (nc.a, nc.b):
-            residue.nodes.add(placed.component[red.root(n)[0]])
-    for key, n in net.node_of.items():
-        if key[0] in unsettled_bodies:
-            residue.nodes.add(placed.component[red.root(n)[0]])
+    numeric_nodes = _residue(net, red, placed, free, bad) if bad or net.non_coset else set()
+    residue = Residue(numeric_nodes, bad, [nc.relation for nc in net.non_coset],
+                      {n: n for n in placed.pose}, _attach(numeric_nodes, placed, free))
 
     situations = []
     for sit in model.situations:
         bodies: dict[str, Placement] = {}
         for name in model.bodies:
-            n = net.node_of[(name, sit.index)]
-            root, _ = red.root(n)
-            comp = placed.component[root]
-            unsettled = comp in residue.nodes
+            root, _ = red.root(net.node_of[(name, sit.index)])
             fr: Freedom = free[root] if root != WORLD else Freedom(0, "none: fully determined", np.zeros((0, 6)))
-            method = Method.UNRESOLVED if unsettled else Method.SYMBOLIC
+            method = Method.UNRESOLVED if root in numeric_nodes else Method.SYMBOLIC
             bodies[name] = Placement(name, sit.index, poses[(name, sit.index)], fr.dof,
                                      fr.description, method, fr.twists)
         situations.append(SituationResult(sit.index, sit.name, bodies))
@@ -85,7 +117,30 @@ def solve_symbolic(
     return solution, residue
 
 
+def with_attached_freedom(solution: Solution, net: Network, red: Reduction, residue: Residue) -> Solution:
+    """Numeric nodes may also move with the settled node they hang from: add that freedom."""
+    if not residue.attach:
+        return solution
+    situations = []
+    for s in solution.situations:
+        bodies = {}
+        for name, p in s.bodies.items():
+            root, _ = red.root(net.node_of[(name, s.index)])
+            extra = residue.attach.get(root)
+            if extra is not None and extra.size and p.method is Method.NUMERIC:
+                own = p.twists if p.twists is not None else np.zeros((0, 6))
+                basis = orthonormal_twists(np.vstack([own, extra]), model_scale_of(p))
+                p = replace(p, dof=basis.shape[0], twists=basis, freedom=describe_twists(basis))
+            bodies[name] = p
+        situations.append(SituationResult(s.index, s.name, bodies))
+    return Solution(situations, solution.residue, solution.explanations, solution.branches, solution.branch)
+
+
+def model_scale_of(p: Placement) -> float:
+    return max(1.0, float(np.max(np.abs(p.pose[:3, 3]))))
+
+
 def report_residue(solution: Solution, diags: Diagnostics) -> None:
+    """Whatever is still unsolved is said, never shown as solved."""
     for line in solution.residue:
         diags.warning(Code.UNRESOLVED, None, message=line)
-    _ = Span  # spans for residue warnings come from the statements' lines in the text

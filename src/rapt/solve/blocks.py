@@ -1,0 +1,87 @@
+"""Biconnected blocks of the reduced network, to keep the numeric residue small.
+
+What the reduction left unsolved lies in some blocks (2-connected pieces) of the
+network of surviving nodes, with non-coset relations counted as edges. Only
+those blocks, and what hangs below them as seen from the WORLD, need the
+numeric back end; nodes on the world side stay at their symbolic poses.
+"""
+from __future__ import annotations
+
+
+def biconnected_blocks(adj: dict[int, set[int]]) -> list[set[int]]:
+    """Node sets of the blocks of an undirected graph (Hopcroft-Tarjan, iterative)."""
+    index: dict[int, int] = {}
+    low: dict[int, int] = {}
+    blocks: list[set[int]] = []
+    counter = 0
+    for start in adj:
+        if start in index:
+            continue
+        index[start] = low[start] = counter
+        counter += 1
+        stack: list[tuple[int, int | None, list[int]]] = [(start, None, sorted(adj[start]))]
+        edges: list[tuple[int, int]] = []
+        while stack:
+            v, parent, todo = stack[-1]
+            if todo:
+                w = todo.pop()
+                if w == parent:
+                    continue
+                if w not in index:
+                    index[w] = low[w] = counter
+                    counter += 1
+                    edges.append((v, w))
+                    stack.append((w, v, sorted(adj[w])))
+                elif index[w] < index[v]:
+                    edges.append((v, w))
+                    low[v] = min(low[v], index[w])
+                continue
+            stack.pop()
+            if parent is None:
+                continue
+            low[parent] = min(low[parent], low[v])
+            if low[v] >= index[parent]:
+                block: set[int] = set()
+                while edges:
+                    a, b = edges.pop()
+                    block.update((a, b))
+                    if (a, b) == (parent, v):
+                        break
+                blocks.append(block)
+    return blocks
+
+
+def residue_nodes(adj: dict[int, set[int]], bad_pairs: set[tuple[int, int]], bad_nodes: set[int],
+                  parent: dict[int, int]) -> set[int]:
+    """Nodes to solve numerically: the blocks holding a bad edge or node, and every
+    node whose placement path to the world passes through one of them."""
+    hit: set[int] = set(bad_nodes)
+    for block in biconnected_blocks(adj):
+        if any(a in block and b in block for a, b in bad_pairs) or (bad_nodes & block and len(block) == 1):
+            hit |= block
+    for a, b in bad_pairs:
+        hit.update((a, b))
+    out = set(hit)
+    memo: dict[int, bool] = {}
+
+    def below(n: int) -> bool:
+        path = []
+        while n not in memo:
+            if n in hit:
+                memo[n] = True
+                break
+            p = parent.get(n)
+            if p is None:
+                memo[n] = False
+                break
+            path.append(n)
+            n = p
+        result = memo[n]
+        for m in path:
+            memo[m] = result
+        return result
+
+    for n in parent:
+        if below(n):
+            out.add(n)
+    return out

@@ -1,0 +1,66 @@
+"""Random assemblies built from known poses, against the independent oracle.
+
+Every relation holds by construction at the generator's true poses; the solver
+must return poses where every statement holds, the true pose wherever it is
+unique, and DOF equal to the rank count of the oracle's Jacobian.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rapt.pipeline import solve_source
+from tests.support import oracle
+from tests.support.generator import chain_task, generate
+
+SEEDS = range(12)
+
+
+def _poses(solution):
+    return {(b, s.index): p.pose for s in solution.situations for b, p in s.bodies.items()}
+
+
+def _check(task, *, symbolic_only: bool):
+    solved = solve_source(task.source)
+    errors = [d.message for d in solved.diagnostics.errors]
+    assert not errors, errors
+    sol = solved.solution
+    assert sol is not None
+    if symbolic_only:
+        assert sol.complete, sol.residue
+        assert {p.method.value for s in sol.situations for p in s.bodies.values()} == {"symbolic"}
+    poses = _poses(sol)
+    oracle.assert_all_hold(solved.model, poses, tol=1e-9)
+    jac = oracle.dof_by_jacobian(solved.model, poses)
+    for key, d in jac.items():
+        assert sol.dof(*key) == d, (key, sol.dof(*key), d, sol.placement(*key).freedom)
+    for key, d in task.expected_dof.items():
+        assert sol.dof(*key) == d, (key, sol.dof(*key), d)
+    for key in task.unique:
+        np.testing.assert_allclose(poses[key], task.true_poses[key], atol=1e-7)
+    return sol
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("family", ["tree", "stack"])
+def test_random_trees_and_stacks_solve_symbolically(family, seed):
+    _check(generate(seed, 10, family=family), symbolic_only=True)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_random_mixed_coset_assemblies(seed):
+    _check(generate(seed, 10, family="mix"), symbolic_only=False)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_multi_situation_tasks_with_actions(seed):
+    _check(generate(seed, 6, family="tree", situations=3, with_actions=True), symbolic_only=False)
+
+
+@pytest.mark.parametrize("spin_locked", [True, False])
+def test_chain_of_200_is_symbolic_and_exact(spin_locked):
+    task = chain_task(200, spin_locked=spin_locked)
+    sol = _check(task, symbolic_only=True)
+    top = f"B{199}" if ("B199", 0) in task.true_poses else None
+    if top and spin_locked:
+        assert sol.dof(top, 0) == 0
