@@ -108,3 +108,19 @@ def test_bad_frames_are_rejected_at_the_boundary() -> None:
         rel.prismatic(np.eye(3))
     with pytest.raises(ValueError):
         rel.twist(np.eye(4), math.inf)
+
+
+@pytest.mark.parametrize("name, kind, opposed", RELATIONS, ids=[r[0] for r in RELATIONS])
+@SETTINGS
+@given(seed=seeds)
+def test_representative_is_the_frame_rule(name: str, kind: SubgroupKind, opposed: bool, seed: int) -> None:
+    """rep = F_a c F_b^-1 and the group is G0 conjugated by F_a c (c the half turn if opposed)."""
+    rng = np.random.default_rng(seed)
+    Fa, Fb = pose(rng), pose(rng)
+    c = getattr(rel, name)(Fa, Fb)
+    A = Fa @ tf.half_turn_x() if opposed else Fa
+    assert np.allclose(c.rep, A @ tf.inverse(Fb), rtol=0.0, atol=1e-12)
+    if kind is not K.E:
+        assert np.allclose(c.group.direction, A[:3, 2], atol=1e-15)
+    if kind is K.C:
+        assert np.allclose(c.group.point, A[:3, 3], atol=1e-12)

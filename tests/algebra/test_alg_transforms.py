@@ -81,3 +81,29 @@ def test_check_transform_rejects(bad: object, message: str) -> None:
 def test_check_transform_accepts_a_pose() -> None:
     T = tf.rotation((1, 1, 1), 2.0, point=(1, 2, 3))
     assert tf.check_transform(T.tolist()).dtype == np.float64
+
+
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        (np.diag([1.0, 1.0, -1.0, 1.0]), "reflection"),
+        (np.diag([1.0, 1.0, 1.0 + 2e-6, 1.0]), "orthonormal"),
+        (tf.rotation((0, 0, 1), 0.1) @ np.diag([1.0, 1.0, 1.0, 1.0 + 2e-6]), "bottom row"),
+        (np.where(np.eye(4) > 0, np.inf, 0.0), "non-finite"),
+        (np.array([[1.0, 0.0, 0.0, np.nan], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]), "non-finite"),
+    ],
+)
+def test_check_transform_float_arrays_checked_the_same_way(bad: np.ndarray, message: str) -> None:
+    """The float64 fast path rejects what the general path rejects, with its message."""
+    with pytest.raises(ValueError, match=message):
+        tf.check_transform(bad)
+    with pytest.raises(ValueError, match=message):
+        tf.check_transform(bad.tolist())
+
+
+def test_check_transform_returns_a_float_array_itself_and_tolerates_rounding() -> None:
+    T = tf.rotation((1, 1, 1), 2.0, point=(1, 2, 3))
+    assert tf.check_transform(T) is T
+    T2 = T.copy()
+    T2[0, 0] += 5e-7   # within tol
+    assert tf.check_transform(T2) is T2

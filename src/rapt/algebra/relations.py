@@ -20,52 +20,64 @@ import math
 
 import numpy as np
 
+from . import _vec as V
 from . import subgroups as sg
 from .cosets import Coset
-from .subgroups import Subgroup
-from .transforms import check_transform, half_turn_x, inverse, rotation, translation
+from .subgroups import Subgroup, join, split
+from .transforms import check_transform, rotation, translation
 
 _EZ = (0.0, 0.0, 1.0)
 _O = (0.0, 0.0, 0.0)
-_HALF_X = half_turn_x()
-_I = np.eye(4)
+# The standard subgroups, in the first feature's frame (z = its normal or axis). Subgroups
+# are immutable values, so one of each is shared by every relation.
+_G_Z = sg.planar(_EZ)
+_C_Z = sg.cylinder(_O, _EZ)
+_X_Z = sg.schoenflies(_EZ)
+_E = sg.identity()
 
 
 def _relation(G0: Subgroup, Fa: np.ndarray, Fb: np.ndarray, opposed: bool) -> Coset:
     Fa = check_transform(Fa, "feature frame of a")
     Fb = check_transform(Fb, "feature frame of b")
-    A = Fa @ _HALF_X if opposed else Fa
-    return Coset(G0.conjugate(A), A @ inverse(Fb))
+    # A = Fa (@ half turn about x when opposed), rep = A Fb^-1: in plain floats, which for
+    # 4x4 is much cheaper than numpy (the half turn negates A's y and z columns).
+    Ra, ta = split(Fa)
+    if opposed:
+        (x0, y0, z0), (x1, y1, z1), (x2, y2, z2) = Ra
+        Ra = ((x0, -y0, -z0), (x1, -y1, -z1), (x2, -y2, -z2))
+    Rb, tb = split(Fb)
+    R = V.matmul_t(Ra, Rb)
+    return Coset(G0._conjugate(Ra, ta), join(R, V.sub(ta, V.matvec(R, tb))))
 
 
 def against_faces(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
     """AGAINST face, face: one plane, normals opposed (planar gliding G, 3 DOF)."""
-    return _relation(sg.planar(_EZ), Fa, Fb, opposed=True)
+    return _relation(_G_Z, Fa, Fb, opposed=True)
 
 
 def coplanar(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
     """COPLANAR face, face: one plane, normals the same way (G, 3 DOF)."""
-    return _relation(sg.planar(_EZ), Fa, Fb, opposed=False)
+    return _relation(_G_Z, Fa, Fb, opposed=False)
 
 
 def fits(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
     """FITS shaft, hole: axes on one line, pointing opposite ways (cylinder C, 2 DOF)."""
-    return _relation(sg.cylinder(_O, _EZ), Fa, Fb, opposed=True)
+    return _relation(_C_Z, Fa, Fb, opposed=True)
 
 
 def coaxial(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
     """COAXIAL: axes on one line, pointing the same way (C, 2 DOF)."""
-    return _relation(sg.cylinder(_O, _EZ), Fa, Fb, opposed=False)
+    return _relation(_C_Z, Fa, Fb, opposed=False)
 
 
 def parlel(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
     """PARLEL: z axes point the same way (Schoenflies X, 4 DOF)."""
-    return _relation(sg.schoenflies(_EZ), Fa, Fb, opposed=False)
+    return _relation(_X_Z, Fa, Fb, opposed=False)
 
 
 def fix(Fa: np.ndarray, Fb: np.ndarray) -> Coset:
     """FIX feature, feature: the two feature frames coincide (E, 0 DOF)."""
-    return _relation(sg.identity(), Fa, Fb, opposed=False)
+    return _relation(_E, Fa, Fb, opposed=False)
 
 
 def _axis(F: np.ndarray) -> np.ndarray:

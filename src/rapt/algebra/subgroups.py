@@ -73,6 +73,18 @@ def _ro(a: Vec) -> np.ndarray:
     return arr
 
 
+def _floats3(a: ArrayLike) -> tuple[float, ...]:
+    """The numbers of `a`, flattened, as floats; tuples and float arrays of 3 skip numpy."""
+    if type(a) is tuple and len(a) == 3:
+        x, y, z = a
+        if type(x) is float and type(y) is float and type(z) is float:
+            return a
+    elif type(a) is np.ndarray and a.shape == (3,) and a.dtype == np.float64:
+        x, y, z = a.tolist()
+        return (x, y, z)
+    return tuple(float(x) for x in np.asarray(a, dtype=float).reshape(-1))
+
+
 def _fmt(x: float) -> str:
     s = f"{x:.6g}"
     return "0" if s in ("-0", "0") else s
@@ -133,12 +145,14 @@ class Subgroup:
     def __init__(self, kind: SubgroupKind, direction: ArrayLike, point: ArrayLike, pitch: float = 0.0) -> None:
         if not isinstance(kind, SubgroupKind):
             raise ValueError(f"not a subgroup kind: {kind!r}")
-        u = tuple(float(x) for x in np.asarray(direction, dtype=float).reshape(-1))
-        c = tuple(float(x) for x in np.asarray(point, dtype=float).reshape(-1))
+        u = _floats3(direction)
+        c = _floats3(point)
         if len(u) != 3 or len(c) != 3:
             raise ValueError("direction and point must be 3-vectors")
         pitch = float(pitch)
-        if not all(math.isfinite(x) for x in u + c) or not math.isfinite(pitch):
+        isf = math.isfinite
+        if not (isf(u[0]) and isf(u[1]) and isf(u[2]) and isf(c[0]) and isf(c[1]) and isf(c[2])
+                and isf(pitch)):
             raise ValueError("subgroup data must be finite")
         _, _, _, has_dir, has_point, has_pitch = _KIND_DATA[kind]
         if has_dir:
@@ -323,27 +337,27 @@ def identity() -> Subgroup:
 
 def translation_line(u: ArrayLike) -> Subgroup:
     """T(u): translations along u."""
-    return Subgroup(K.TU, np.asarray(u, dtype=float), _Z)
+    return Subgroup(K.TU, u, _Z)
 
 
 def rotation(point: ArrayLike, u: ArrayLike) -> Subgroup:
     """R(N, u): rotations about the line through point along u."""
-    return Subgroup(K.R, np.asarray(u, dtype=float), np.asarray(point, dtype=float))
+    return Subgroup(K.R, u, point)
 
 
 def screw(point: ArrayLike, u: ArrayLike, pitch: float) -> Subgroup:
     """H(N, u, p): rotation by t about the line with translation p t along u."""
-    return Subgroup(K.H, np.asarray(u, dtype=float), np.asarray(point, dtype=float), float(pitch))
+    return Subgroup(K.H, u, point, float(pitch))
 
 
 def translation_plane(normal: ArrayLike) -> Subgroup:
     """T(P): translations perpendicular to normal."""
-    return Subgroup(K.TP, np.asarray(normal, dtype=float), _Z)
+    return Subgroup(K.TP, normal, _Z)
 
 
 def cylinder(point: ArrayLike, u: ArrayLike) -> Subgroup:
     """C(N, u): rotation about and translation along the line through point along u."""
-    return Subgroup(K.C, np.asarray(u, dtype=float), np.asarray(point, dtype=float))
+    return Subgroup(K.C, u, point)
 
 
 def translation_space() -> Subgroup:
@@ -353,22 +367,22 @@ def translation_space() -> Subgroup:
 
 def planar(normal: ArrayLike) -> Subgroup:
     """G(u): translations perpendicular to u and rotations about any axis along u."""
-    return Subgroup(K.G, np.asarray(normal, dtype=float), _Z)
+    return Subgroup(K.G, normal, _Z)
 
 
 def sphere(centre: ArrayLike) -> Subgroup:
     """S(N): rotations about the point centre."""
-    return Subgroup(K.S, _Z, np.asarray(centre, dtype=float))
+    return Subgroup(K.S, _Z, centre)
 
 
 def translating_screw(u: ArrayLike, pitch: float) -> Subgroup:
     """Y(u, p): translations perpendicular to u combined with screws of pitch p along u."""
-    return Subgroup(K.Y, np.asarray(u, dtype=float), _Z, float(pitch))
+    return Subgroup(K.Y, u, _Z, float(pitch))
 
 
 def schoenflies(u: ArrayLike) -> Subgroup:
     """X(u): all translations and rotations about any axis along u."""
-    return Subgroup(K.X, np.asarray(u, dtype=float), _Z)
+    return Subgroup(K.X, u, _Z)
 
 
 def whole() -> Subgroup:

@@ -173,6 +173,13 @@ def distance(T1: np.ndarray, T2: np.ndarray) -> tuple[float, float]:
 
 def check_transform(T: object, name: str = "transform", tol: float = 1e-6) -> np.ndarray:
     """``T`` as a float64 4x4 rigid transform, or ValueError saying what is wrong."""
+    if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64:
+        # The common case (a frame already an array), checked in plain floats: for 16
+        # numbers that is several times cheaper than numpy's reductions. Anything it
+        # would reject goes through the general path below, which names the problem.
+        rows: list[list[float]] = T.tolist()
+        if _rigid_rows(rows, tol):
+            return T
     try:
         A = np.asarray(T, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -189,3 +196,22 @@ def check_transform(T: object, name: str = "transform", tol: float = 1e-6) -> np
     if np.linalg.det(R) < 0.0:
         raise ValueError(f"{name} rotation part is a reflection (det < 0)")
     return A
+
+
+def _rigid_rows(rows: list[list[float]], tol: float) -> bool:
+    """True if the 4x4 rows are finite, bottom row (0, 0, 0, 1), rotation proper orthonormal."""
+    (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3), (d0, d1, d2, d3) = rows
+    isf = math.isfinite
+    if not (isf(a0) and isf(a1) and isf(a2) and isf(a3) and isf(b0) and isf(b1) and isf(b2)
+            and isf(b3) and isf(c0) and isf(c1) and isf(c2) and isf(c3) and isf(d0) and isf(d1)
+            and isf(d2) and isf(d3)):
+        return False
+    if abs(d0) > tol or abs(d1) > tol or abs(d2) > tol or abs(d3 - 1.0) > tol:
+        return False
+    # R^T R - I, entry by entry (columns of R are (a0, b0, c0), (a1, b1, c1), (a2, b2, c2))
+    if (abs(a0 * a0 + b0 * b0 + c0 * c0 - 1.0) > tol or abs(a1 * a1 + b1 * b1 + c1 * c1 - 1.0) > tol
+            or abs(a2 * a2 + b2 * b2 + c2 * c2 - 1.0) > tol or abs(a0 * a1 + b0 * b1 + c0 * c1) > tol
+            or abs(a0 * a2 + b0 * b2 + c0 * c2) > tol or abs(a1 * a2 + b1 * b2 + c1 * c2) > tol):
+        return False
+    det = a0 * (b1 * c2 - b2 * c1) - a1 * (b0 * c2 - b2 * c0) + a2 * (b0 * c1 - b1 * c0)
+    return det >= 0.0
