@@ -72,14 +72,14 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
     if diags.has_errors:
         return None
     solution, residue = solve_symbolic(model, network, reduction, diags, tol, scale, explain=options.explain)
-    if residue.nodes and options.numeric:
+    if (residue.nodes or residue.statements) and options.numeric:
         from rapt.solve.numeric import solve_residue
 
         solution = solve_residue(model, network, reduction, solution, residue, diags, options)
         solution = with_attached_freedom(solution, network, reduction, residue)
     if diags.has_errors:
         return None
-    report_residue(solution, diags)
+    report_residue(solution, residue, model, diags)
     return solution
 
 

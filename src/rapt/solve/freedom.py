@@ -30,7 +30,7 @@ class Freedom:
     twists: np.ndarray      # (dof x 6) world twists (v, w) of the motions left
 
 
-_FREE = "free: nothing ties it to the world"
+_FREE = "any position: nothing ties it to the world"
 
 
 def _orth(rows: np.ndarray, scale: float) -> np.ndarray:
@@ -196,8 +196,22 @@ def _one_twist(xi: np.ndarray) -> str:
     return f"screw motion about the line through {_fmt(point)} along {_fmt(u)}, pitch {pitch:.6g} mm/rad"
 
 
-def describe_twists(basis: np.ndarray) -> str:
-    """Words for a span of world twists (v, w), given as rows."""
+def _nearest_axis(rot: np.ndarray, trans: np.ndarray, near: np.ndarray) -> np.ndarray:
+    """The same rotation modulo the span's translations, its axis moved as near `near` as they allow."""
+    v, w = rot[:3], rot[3:]
+    nw2 = float(np.dot(w, w))
+    # the axis point of (v + T a, w) is w x (v + T a) / |w|^2: choose a to approach `near`
+    A = np.cross(w, trans).T / nw2 if trans.size else np.zeros((3, 0))  # columns: w x t_i / |w|^2
+    b = near - np.cross(w, v) / nw2
+    a, *_ = np.linalg.lstsq(A, b, rcond=None) if A.size else (np.zeros(0),)
+    out = rot.copy()
+    out[:3] = v + (trans.T @ a if trans.size else 0.0)
+    return out
+
+
+def describe_twists(basis: np.ndarray, near: np.ndarray | None = None) -> str:
+    """Words for a span of world twists (v, w), given as rows; axes are placed, where the
+    span's translations allow, as near the point `near` (say, the body's origin) as they can be."""
     k = basis.shape[0]
     if k == 0:
         return "none: fully determined"
@@ -216,20 +230,19 @@ def describe_twists(basis: np.ndarray) -> str:
             n = np.cross(trans[0], trans[1])
             return f"translation in the plane perpendicular to {_fmt(n / np.linalg.norm(n))}"
         return "translation in any direction"
-    if r == 1:
-        rot = (vt[:1] @ basis)[0]
-        if t:  # remove the translational part that the span already has
-            q, _ = np.linalg.qr(trans.T)
-            rot = rot.copy()
-            rot[:3] -= q @ (q.T @ rot[:3])
-        words = _one_twist(rot)
-        if t == 1:
-            return f"{words}, and translation along {_fmt(trans[0] / np.linalg.norm(trans[0]))}"
-        if t == 2:
-            n = np.cross(trans[0], trans[1])
-            return f"{words}, and translation in the plane perpendicular to {_fmt(n / np.linalg.norm(n))}"
-        if t == 3:
-            return f"{words}, and translation in any direction"
-        return words
-    return f"{k} degrees of freedom: rotation about {'any axis' if r == 3 else 'two axes'}" + (
-        f" and translation in {t} direction{'s' if t != 1 else ''}" if t else "")
+    rots = vt[:r] @ basis
+    if t:  # remove the translational part that the span already has
+        q, _ = np.linalg.qr(trans.T)
+        rots = rots.copy()
+        rots[:, :3] -= (q @ (q.T @ rots[:, :3].T)).T
+    if near is not None:
+        rots = np.array([_nearest_axis(x, trans, near) for x in rots])
+    words = "; ".join(_one_twist(x) for x in rots)
+    if t == 1:
+        return f"{words}; and translation along {_fmt(trans[0] / np.linalg.norm(trans[0]))}"
+    if t == 2:
+        n = np.cross(trans[0], trans[1])
+        return f"{words}; and translation in the plane perpendicular to {_fmt(n / np.linalg.norm(n))}"
+    if t == 3:
+        return f"{words}; and translation in any direction"
+    return words

@@ -6,7 +6,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rapt.algebra.tolerance import Tolerance
-from rapt.diagnostics import Code, Diagnostics
+from rapt.diagnostics import Code, Diagnostics, Span
 from rapt.model import Model
 from rapt.network.graph import WORLD, Network
 from rapt.reduce import Reduction
@@ -118,19 +118,19 @@ def solve_symbolic(
 
 
 def with_attached_freedom(solution: Solution, net: Network, red: Reduction, residue: Residue) -> Solution:
-    """Numeric nodes may also move with the settled node they hang from: add that freedom."""
-    if not residue.attach:
-        return solution
+    """Numeric nodes may also move with the settled node they hang from: add that freedom,
+    and describe each numeric freedom with its axes placed near the body."""
     situations = []
     for s in solution.situations:
         bodies = {}
         for name, p in s.bodies.items():
             root, _ = red.root(net.node_of[(name, s.index)])
             extra = residue.attach.get(root)
-            if extra is not None and extra.size and p.method is Method.NUMERIC:
-                own = p.twists if p.twists is not None else np.zeros((0, 6))
-                basis = orthonormal_twists(np.vstack([own, extra]), model_scale_of(p))
-                p = replace(p, dof=basis.shape[0], twists=basis, freedom=describe_twists(basis))
+            if p.method is Method.NUMERIC:
+                basis = p.twists if p.twists is not None else np.zeros((0, 6))
+                if extra is not None and extra.size:
+                    basis = orthonormal_twists(np.vstack([basis, extra]), model_scale_of(p))
+                p = replace(p, dof=basis.shape[0], twists=basis, freedom=describe_twists(basis, p.pose[:3, 3]))
             bodies[name] = p
         situations.append(SituationResult(s.index, s.name, bodies))
     return Solution(situations, solution.residue, solution.explanations, solution.branches, solution.branch)
@@ -140,7 +140,13 @@ def model_scale_of(p: Placement) -> float:
     return max(1.0, float(np.max(np.abs(p.pose[:3, 3]))))
 
 
-def report_residue(solution: Solution, diags: Diagnostics) -> None:
-    """Whatever is still unsolved is said, never shown as solved."""
-    for line in solution.residue:
-        diags.warning(Code.UNRESOLVED, None, message=line)
+def report_residue(solution: Solution, residue: Residue, model: Model, diags: Diagnostics) -> None:
+    """Whatever is still unsolved is said, at its statement, never shown as solved."""
+    if not solution.residue:
+        return
+    for v in residue.statements:
+        diags.warning(Code.UNRESOLVED, Span.at(v.line, 1),
+                      message=f"{v.text} does not hold after the symbolic stage (off by {v.size:.3g}); not solved")
+    for i in residue.non_coset:
+        r = model.relations[i]
+        diags.warning(Code.UNRESOLVED, r.span, message=f"{r.text} is not a coset relation; left to the numeric back end, not solved")
