@@ -83,10 +83,10 @@ def _check(args: argparse.Namespace, source: str, out: TextIO, err: TextIO) -> i
     m = checked.model
     assert m is not None
     nfeat = sum(len(b.features) for b in m.bodies.values())
-    out.write(
-        f"{args.file}: ok: {len(m.bodies)} bodies, {nfeat} features, {len(m.relations)} relations, "
-        f"{len(m.actions)} actions, {len(m.situations)} situations\n"
-    )
+    counts = [(len(m.bodies), "body", "bodies"), (nfeat, "feature", "features"),
+              (len(m.relations), "relation", "relations"), (len(m.actions), "action", "actions"),
+              (len(m.situations), "situation", "situations")]
+    out.write(f"{args.file}: ok: " + ", ".join(f"{n} {one if n == 1 else many}" for n, one, many in counts) + "\n")
     return 0
 
 

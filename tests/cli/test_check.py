@@ -41,7 +41,7 @@ def test_clean_program_exits_0_with_a_one_line_summary(tmp_path: Path) -> None:
     assert code == 0
     assert err == ""
     assert out.count("\n") == 1
-    assert out == f"{path}: ok: 2 bodies, 4 features, 3 relations, 1 actions, 2 situations\n"
+    assert out == f"{path}: ok: 2 bodies, 4 features, 3 relations, 1 action, 2 situations\n"
 
 
 def test_bad_program_exits_1_with_rendered_diagnostics(tmp_path: Path) -> None:
