@@ -216,7 +216,7 @@ def describe_twists(basis: np.ndarray, near: np.ndarray | None = None) -> str:
     if k == 0:
         return "none: fully determined"
     if k == 6:
-        return "free: any position"
+        return "any position"
     W = basis[:, 3:]
     _, s, vt = np.linalg.svd(W.T, full_matrices=True) if k else (None, np.zeros(0), None)
     r = int(np.sum(s > 1e-8))
