@@ -11,10 +11,11 @@ import math
 import re
 from dataclasses import dataclass
 from enum import Enum
-from typing import Iterator, NamedTuple
+from typing import Callable, Iterator, NamedTuple, TypeVar
 
 from rapt.diagnostics import Code, Diagnostics, Span
 
+T = TypeVar("T")
 RESERVED = frozenset({"OF", "PARLEL", "REFDIR", "TERBOD", "FINI"})
 
 
@@ -98,8 +99,14 @@ def _tokenize_line(content: str, line: int, diags: Diagnostics) -> tuple[list[To
     return tokens, bad
 
 
-def statements(source: str, diags: Diagnostics) -> Iterator[Statement]:
-    """Yield the logical statements of `source`, lexical errors reported into `diags`."""
+def statements(source: str, diags: Diagnostics,
+               fast: Callable[[str, int], T | None] | None = None) -> Iterator[Statement | T]:
+    """Yield the logical statements of `source`, lexical errors reported into `diags`.
+
+    With `fast`, each line that is a whole statement on its own (no continuation before
+    or after it) is first offered to ``fast(content, line)`` (content: the line without
+    its comment); what that returns, unless None, is yielded instead of the Statement.
+    """
     lines = source.splitlines()
     tokens: list[Token] = []
     pieces: list[str] = []
@@ -110,6 +117,11 @@ def statements(source: str, diags: Diagnostics) -> Iterator[Statement]:
         content = raw if cut < 0 else raw[:cut]
         stripped = content.rstrip()
         continued = stripped.endswith("$")
+        if fast is not None and not continued and not tokens and not pieces and not bad:
+            done = fast(content, number)
+            if done is not None:
+                yield done
+                continue
         if continued:
             content = stripped[:-1]
         line_tokens, line_bad = _tokenize_line(content, number, diags)

@@ -14,6 +14,9 @@ continuation lines.
 """
 from __future__ import annotations
 
+import math
+import re
+
 from rapt.diagnostics import Code, Diagnostics, Span
 from rapt.diagnostics.suggest import did_you_mean
 from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
@@ -332,6 +335,148 @@ class _OpenBody:
                           _join(self.header, last), self.text)
 
 
+# --- the fast path ------------------------------------------------------------------
+# Most lines of a real program are one of a few plain shapes: a feature with inline
+# numbers, a body header, TERBOD, a relation between two FEATURE OF BODY references,
+# FIX / B. A single-line statement of one of these shapes is matched whole by one regular
+# expression and its node built straight from the match, with the spans the token path
+# would give; anything else (names for points, REFDIR, actions, continuations, any
+# mistake) returns None and goes through the lexer and the statement parser as before.
+# The expressions only accept text the lexer splits into exactly these tokens: ASCII
+# digits and letters, the lexer's own blanks, every token ended by a blank, a
+# punctuation mark or the end of the line. Names that are reserved words and numbers
+# that overflow are left to the general path, which reports them.
+_W = r"[ \t\f\v\ufeff]*"
+_NUM = r"([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)"
+_ID = r"([A-Za-z][A-Za-z0-9_]*)"
+_C = _W + "," + _W
+_FLAGS = re.IGNORECASE | re.ASCII
+_FEATURE_NUMBERS = {
+    FeatureKind.FACE: 6, FeatureKind.EDGE: 6, FeatureKind.SHAFT: 7, FeatureKind.HOLE: 7,
+    FeatureKind.VERTEX: 3,
+}
+_FEATURE_RE = {
+    kind: re.compile(_W + _ID + _W + "=" + _W + "(" + kind.value + ")" + _W + "/" + _W
+                     + _C.join([_NUM] * n) + _W + r"\Z", _FLAGS)
+    for kind, n in _FEATURE_NUMBERS.items()
+}
+_FEATURE_HEAD_RE = re.compile(_W + _ID + _W + "=" + _W + _ID + _W + "/", _FLAGS)
+_BODY_RE = re.compile(_W + _ID + _W + "=" + _W + "(BODY)(?:" + _W + "(/))?" + _W + r"\Z", _FLAGS)
+_TERBOD_RE = re.compile(_W + "(TERBOD)" + _W + r"\Z", _FLAGS)
+_REF = _ID + r"[ \t\f\v\ufeff]+(OF)[ \t\f\v\ufeff]+" + _ID
+_RELATION_RE = re.compile(_W + "(AGAINST|FITS|COPLANAR|COAXIAL|PARLEL|FIX)" + _W + "/" + _W
+                          + _REF + _C + _REF + _W + r"\Z", _FLAGS)
+_FIX_BODY_RE = re.compile(_W + "(FIX)" + _W + "/" + _W + _ID + _W + r"\Z", _FLAGS)
+
+_FEATURE, _BODY, _RELATION, _TERBOD = range(4)
+
+
+class _Parsed:
+    """A statement the fast path parsed: what it is, its node, span, text, first word."""
+
+    __slots__ = ("what", "node", "span", "head", "text", "word")
+
+    def __init__(self, what: int, node: object, span: Span, head: Span, text: str, word: str) -> None:
+        self.what = what
+        self.node = node
+        self.span = span
+        self.head = head    # the span of the first token
+        self.text = text
+        self.word = word    # the head word of a relation
+
+
+def _fast_line(content: str, line: int) -> _Parsed | None:
+    """The parsed statement of one whole line, or None to take the general path."""
+    m = _FEATURE_HEAD_RE.match(content)
+    kind = None if m is None else FEATURE_WORDS.get(m.group(2).upper())
+    if kind is not None:
+        m = _FEATURE_RE[kind].match(content)
+        if m is None:
+            return None
+        name = m.group(1).upper()
+        if name in RESERVED:
+            return None
+        n = _FEATURE_NUMBERS[kind]
+        values = [float(x) for x in m.groups()[2:]]
+        for v in values:
+            if not math.isfinite(v):
+                return None
+        pos = m.span
+        s1, e1 = pos(1)
+        span = Span(line, s1 + 1, line, pos(n + 2)[1] + 1)
+        text = content.strip()
+        point = A.Triple(values[0], values[1], values[2], Span(line, pos(3)[0] + 1, line, pos(5)[1] + 1))
+        direction = radius = None
+        if n > 3:
+            direction = A.Triple(values[3], values[4], values[5],
+                                 Span(line, pos(6)[0] + 1, line, pos(8)[1] + 1))
+            if n == 7:
+                s9, e9 = pos(9)
+                radius = A.Number(values[6], Span(line, s9 + 1, line, e9 + 1))
+        node = A.FeatureDecl(A.Name(name, Span(line, s1 + 1, line, e1 + 1)), kind, point,
+                             direction, radius, None, span, text)
+        return _Parsed(_FEATURE, node, span, span, text, "")
+    m = _RELATION_RE.match(content)
+    if m is not None:
+        g = m.group
+        f1, b1, f2, b2 = g(2).upper(), g(4).upper(), g(5).upper(), g(7).upper()
+        if f1 in RESERVED or b1 in RESERVED or f2 in RESERVED or b2 in RESERVED:
+            return None
+        pos = m.span
+        hs, he = pos(1)
+        head = Span(line, hs + 1, line, he + 1)
+        s2, e4, s5, e7 = pos(2)[0] + 1, pos(4)[1] + 1, pos(5)[0] + 1, pos(7)[1] + 1
+        a = A.FeatureRef(A.Name(f1, Span(line, s2, line, pos(2)[1] + 1)),
+                         A.Name(b1, Span(line, pos(4)[0] + 1, line, e4)), Span(line, s2, line, e4))
+        b = A.FeatureRef(A.Name(f2, Span(line, s5, line, pos(5)[1] + 1)),
+                         A.Name(b2, Span(line, pos(7)[0] + 1, line, e7)), Span(line, s5, line, e7))
+        span = Span(line, hs + 1, line, e7)
+        text = content.strip()
+        word = g(1).upper()
+        node = A.RelationStmt(RELATION_HEADS[word], a, b, None, span, text)
+        return _Parsed(_RELATION, node, span, head, text, word)
+    m = _BODY_RE.match(content)
+    if m is not None:
+        name = m.group(1).upper()
+        if name in RESERVED:
+            return None
+        s1, e1 = m.span(1)
+        span = Span(line, s1 + 1, line, m.end(m.lastindex) + 1)  # type: ignore[arg-type]
+        return _Parsed(_BODY, A.Name(name, Span(line, s1 + 1, line, e1 + 1)), span, span,
+                       content.strip(), "")
+    m = _TERBOD_RE.match(content)
+    if m is not None:
+        s1, e1 = m.span(1)
+        span = Span(line, s1 + 1, line, e1 + 1)
+        return _Parsed(_TERBOD, None, span, span, content.strip(), "")
+    m = _FIX_BODY_RE.match(content)
+    if m is not None:
+        name = m.group(2).upper()
+        if name in RESERVED:
+            return None
+        hs, he = m.span(1)
+        s2, e2 = m.span(2)
+        span = Span(line, hs + 1, line, e2 + 1)
+        text = content.strip()
+        node = A.RelationStmt(RelationKind.FIX_BODY, None, None, A.Name(name, Span(line, s2 + 1, line, e2 + 1)),
+                              span, text)
+        return _Parsed(_RELATION, node, span, Span(line, hs + 1, line, he + 1), text, "FIX")
+    return None
+
+# Off for tests that compare the two paths.
+FAST_PATH = True
+
+
+def _open_body(name: A.Name, header: Span, text: str, body: _OpenBody | None,
+               out: list[A.Statement], diags: Diagnostics) -> _OpenBody:
+    """`NAME = BODY/`: close the open block, if any (reported unless already), open one."""
+    if body is not None:
+        if not body.interrupted:
+            diags.error(Code.NESTED_BODY, name.span, body=name.text, outer=body.name.text)
+        out.append(body.close(None))
+    return _OpenBody(name, header, text)
+
+
 def parse(source: str, diags: Diagnostics) -> A.Program:
     """Parse a whole program; errors are reported into `diags`, never raised.
 
@@ -345,8 +490,34 @@ def parse(source: str, diags: Diagnostics) -> A.Program:
     fini: Span | None = None
     last = Span(1, 1, 1, 1)
 
-    for stmt in statements(source, diags):
+    for stmt in statements(source, diags, _fast_line if FAST_PATH else None):
         last = stmt.span
+        if type(stmt) is _Parsed:
+            what = stmt.what
+            if what == _FEATURE:
+                node = stmt.node
+                assert isinstance(node, A.FeatureDecl)
+                if body is None:
+                    diags.error(Code.FEATURE_OUTSIDE_BODY, node.name.span, feature=node.name.text)
+                else:
+                    body.features.append(node)
+            elif what == _RELATION:
+                assert isinstance(stmt.node, A.RelationStmt)
+                if body is not None and not body.interrupted:
+                    diags.error(Code.STATEMENT_IN_BODY, stmt.head, statement=stmt.word)
+                    body.interrupted = True
+                out.append(stmt.node)
+            elif what == _BODY:
+                assert isinstance(stmt.node, A.Name)
+                body = _open_body(stmt.node, stmt.span, stmt.text, body, out, diags)
+            else:  # TERBOD
+                if body is None:
+                    diags.error(Code.STRAY_TERBOD, stmt.head)
+                else:
+                    out.append(body.close(stmt.span))
+                    body = None
+            continue
+        assert isinstance(stmt, Statement)
         if stmt.bad:
             continue
         p = _StatementParser(stmt, diags)
@@ -355,11 +526,7 @@ def parse(source: str, diags: Diagnostics) -> A.Program:
             if first.kind is Tok.NAME and second.kind is Tok.EQUALS:
                 node = p.definition()
                 if isinstance(node, A.Name):
-                    if body is not None:
-                        if not body.interrupted:
-                            diags.error(Code.NESTED_BODY, node.span, body=node.text, outer=body.name.text)
-                        out.append(body.close(None))
-                    body = _OpenBody(node, stmt.span, stmt.text)
+                    body = _open_body(node, stmt.span, stmt.text, body, out, diags)
                 elif isinstance(node, A.FeatureDecl):
                     if body is None:
                         diags.error(Code.FEATURE_OUTSIDE_BODY, node.name.span, feature=node.name.text)
