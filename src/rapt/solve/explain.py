@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from rapt.model import Model
-from rapt.network.graph import WORLD, Network
+from rapt.network.graph import EYE, WORLD, Network
 from rapt.reduce import Reduction
 from rapt.solve.placement import Placed
 
@@ -26,7 +26,9 @@ def _instance_lines(net: Network, red: Reduction, placed: Placed, node: int) -> 
             return out
         link = net.link(parent, n)
         assert link is not None
-        out.append(f"{net.name(n)} relative to {net.name(parent)}: {link.coset.describe()}, from:")
+        world = link.coset_from(parent).transport(placed.pose[parent], EYE)
+        out.append(f"{net.name(n)} placed from {net.name(parent)}, which allows (in world terms): "
+                   f"{world.describe()}; from:")
         out.extend(link.prov.depth_lines(indent=1, limit=12))
         n = parent
     if n != WORLD:
