@@ -64,3 +64,17 @@ def test_chain_of_200_is_symbolic_and_exact(spin_locked):
     top = f"B{199}" if ("B199", 0) in task.true_poses else None
     if top and spin_locked:
         assert sol.dof(top, 0) == 0
+
+
+@pytest.mark.slow
+def test_thousand_body_chain_solves_fully_symbolically():
+    task = chain_task(1000, spin_locked=True)
+    solved = solve_source(task.source)
+    assert not solved.diagnostics.has_errors
+    sol = solved.solution
+    assert sol is not None and sol.complete and not sol.residue
+    assert {p.method.value for p in sol.situations[0].bodies.values()} == {"symbolic"}
+    for key, pose in task.true_poses.items():
+        assert sol.dof(*key) == 0
+        np.testing.assert_allclose(sol.pose(*key), pose, atol=1e-7)
+    oracle.assert_all_hold(solved.model, _poses(sol), tol=1e-9)
