@@ -412,6 +412,39 @@ KNOWN_ANSWERS: dict[str, dict[str, Any]] = {
                  "about that line: the lid's front edge (0,0,0) goes to (0,100,150), its top "
                  "normal to +y.",
     },
+    "tests/data/tasks/grasp_chain.rapt": {
+        "exit": 0,
+        "dof": {**_all(range(7), "TABLE", 0), **_all(range(7), "TRAY", 0),
+                **_all(range(7), "PART", 0), **_all(range(7), "HAND", 0)},
+        "poses": {
+            **_all(range(7), "TABLE", I),
+            **_all(range(3), "TRAY", _t(100.0, 0.0, 0.0)),
+            **_all(range(3), "PART", _t(110.0, 20.0, 5.0)),
+            **_all(range(3), "HAND", _t(100.0, 0.0, 50.0)),
+            (3, "TRAY"): _t(100.0, 0.0, 30.0),
+            (3, "PART"): _t(110.0, 20.0, 35.0),
+            (3, "HAND"): _t(100.0, 0.0, 80.0),
+            **_all([4, 5], "TRAY", _rz90(100.0, 0.0, 30.0)),
+            **_all([4, 5, 6], "PART", _rz90(80.0, 10.0, 35.0)),
+            **_all([4, 5], "HAND", _rz90(100.0, 0.0, 80.0)),
+            (6, "TRAY"): _rz90(100.0, 0.0, 50.0),
+            (6, "HAND"): _rz90(100.0, 0.0, 100.0),
+        },
+        "conflict_lines": [],
+        "notes": "GRASP / TRAY, PART then GRASP / HAND, TRAY: the lift written on the PART "
+                 "(S2->S3, +30 z) moves all three; the TWIST of the HAND about its UP edge "
+                 "(the vertical line through (100,0)) by +90 carries the part's (110,20) to "
+                 "(80,10). After RELEASE / TRAY, PART the last lift (+20) leaves the part.",
+    },
+    "tests/data/tasks/inconsistent_fits_wall.rapt": {
+        "exit": 1,
+        "dof": {},
+        "poses": {},
+        "codes": ["inconsistent"],
+        "conflict_lines": [15, 16],
+        "notes": "FITS makes the shoulder normal point down (-z); AGAINST the wall needs it "
+                 "along -x. Violation 90 degrees (pi/2 rad). FIX / TABLE (14) not needed.",
+    },
     "tests/data/tasks/inconsistent_blind_hole.rapt": {
         "exit": 1,
         "dof": {},
