@@ -60,3 +60,34 @@ def test_degenerate_input_is_a_value_error() -> None:
         feature2body((0, 0, 0), (0, 0, 0))
     with pytest.raises(ValueError):
         feature2body((0, 0, 0), (0, 0, 1), (0, 0, -3))
+
+
+def _reference_frame(p, d, r):  # type: ignore[no-untyped-def]
+    """The frame rule written with numpy, as it was before feature2body went to plain floats."""
+    def unit(v):  # type: ignore[no-untyped-def]
+        return np.asarray(v, dtype=float) / np.linalg.norm(v)
+    z = unit(d)
+    if r is None:
+        seed = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        x = unit(seed - (seed @ z) * z)
+    else:
+        rv = np.asarray(r, dtype=float)
+        x = unit(rv - (rv @ z) * z)
+        x = unit(x - (x @ z) * z)
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, np.cross(z, x), z, p
+    return T
+
+
+@settings(max_examples=100, deadline=None)
+@given(vectors, vectors, st.one_of(st.none(), vectors))
+def test_frame_matches_the_numpy_reference(p, d, r) -> None:  # type: ignore[no-untyped-def]
+    if r is not None and refdir_parallel(r, d):
+        return
+    for args in ((p, d, r), (np.array(p), np.array(d), None if r is None else np.array(r))):
+        np.testing.assert_allclose(feature2body(*args), _reference_frame(p, d, r), rtol=0, atol=1e-12)
+
+
+def test_integer_and_list_input_still_accepted() -> None:
+    np.testing.assert_array_equal(feature2body([1, 2, 3], (0, 0, 5)), feature2body((1.0, 2.0, 3.0), (0.0, 0.0, 1.0)))
+    assert not refdir_parallel([1, 0, 0], np.array([0, 0, 1]))

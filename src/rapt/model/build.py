@@ -72,7 +72,7 @@ class _Builder:
                 if id(s) in unique:
                     self.model.bodies[s.name.text] = body
 
-    def resolve(self, v: A.Vec, what: str) -> np.ndarray | None:
+    def resolve(self, v: A.Vec, what: str) -> tuple[float, float, float] | None:
         """The three numbers of a point or vector, or None (reported)."""
         seen: set[str] = set()
         while isinstance(v, A.Name):
@@ -89,7 +89,8 @@ class _Builder:
                 return None
             seen.add(v.text)
             v = d.value
-        return np.array(v.values, dtype=float)
+        x, y, z = v.values
+        return (float(x), float(y), float(z))
 
     def zero_vector_name(self, v: A.Vec) -> bool:
         """True if `v` names a VECTOR, whose zero value was reported at its definition."""

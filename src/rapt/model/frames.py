@@ -11,6 +11,8 @@ A VERTEX frame has the body's axes.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -22,34 +24,69 @@ ZERO_NORM = 1e-12
 PARALLEL_TOL = 1e-9
 
 
+Vec3 = tuple[float, float, float]
+
+
+def _f3(v: ArrayLike) -> Vec3:
+    """The three numbers of v as floats (tuples and float arrays skip numpy)."""
+    if type(v) is tuple and len(v) == 3:
+        x, y, z = v
+        if type(x) is float and type(y) is float and type(z) is float:
+            return (x, y, z)
+    elif type(v) is np.ndarray and v.shape == (3,) and v.dtype == np.float64:
+        x, y, z = v.tolist()
+        return (x, y, z)
+    a = np.asarray(v, dtype=float)
+    if a.shape != (3,):
+        raise ValueError(f"expected 3 numbers, got shape {a.shape}")
+    x, y, z = a.tolist()
+    return (x, y, z)
+
+
+def _norm(a: Vec3) -> float:
+    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+
+
+def _unit(a: Vec3) -> Vec3:
+    n = _norm(a)
+    if n < ZERO_NORM:
+        raise ValueError(f"zero vector {list(a)}")
+    return (a[0] / n, a[1] / n, a[2] / n)
+
+
+def _perp(a: Vec3, z: Vec3) -> Vec3:
+    s = a[0] * z[0] + a[1] * z[1] + a[2] * z[2]
+    return (a[0] - s * z[0], a[1] - s * z[1], a[2] - s * z[2])
+
+
+def _parallel(r: Vec3, z: Vec3) -> bool:
+    return _norm(_perp(r, _unit(z))) <= PARALLEL_TOL * _norm(r)
+
+
+def _default_x(z: Vec3) -> Vec3:
+    return _unit(_perp((1.0, 0.0, 0.0) if abs(z[0]) < 0.9 else (0.0, 1.0, 0.0), z))
+
+
 def is_zero(v: ArrayLike) -> bool:
-    return float(np.linalg.norm(np.asarray(v, dtype=float))) < ZERO_NORM
+    return _norm(_f3(v)) < ZERO_NORM
 
 
 def unit(v: ArrayLike) -> np.ndarray:
-    a = np.asarray(v, dtype=float)
-    n = float(np.linalg.norm(a))
-    if n < ZERO_NORM:
-        raise ValueError(f"zero vector {a.tolist()}")
-    return a / n
+    return np.array(_unit(_f3(v)))
 
 
 def perpendicular_part(v: ArrayLike, z: np.ndarray) -> np.ndarray:
-    a = np.asarray(v, dtype=float)
-    return a - float(a @ z) * z
+    return np.array(_perp(_f3(v), _f3(z)))
 
 
 def refdir_parallel(refdir: ArrayLike, z: ArrayLike) -> bool:
     """True if REFDIR has (almost) no part perpendicular to z, so it fixes no x axis."""
-    zu = unit(z)
-    r = np.asarray(refdir, dtype=float)
-    return float(np.linalg.norm(perpendicular_part(r, zu))) <= PARALLEL_TOL * float(np.linalg.norm(r))
+    return _parallel(_f3(refdir), _f3(z))
 
 
 def default_x(z: np.ndarray) -> np.ndarray:
     """The deterministic x axis for a unit z."""
-    seed = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    return unit(perpendicular_part(seed, z))
+    return np.array(_default_x(_f3(z)))
 
 
 def feature2body(point: ArrayLike, direction: ArrayLike | None,
@@ -57,22 +94,24 @@ def feature2body(point: ArrayLike, direction: ArrayLike | None,
     """The frame of a feature in its body; `direction` None gives the body's axes.
 
     Raises ValueError on a zero direction or a REFDIR parallel to it (callers
-    check those first and report a diagnostic).
+    check those first and report a diagnostic). Worked in plain floats: for
+    3-vectors that is an order of magnitude cheaper than numpy calls.
     """
-    T = np.eye(4)
-    T[:3, 3] = np.asarray(point, dtype=float)
+    px, py, pz = _f3(point)
     if direction is None:
-        return T
-    z = unit(direction)
+        return np.array([[1.0, 0.0, 0.0, px], [0.0, 1.0, 0.0, py], [0.0, 0.0, 1.0, pz],
+                         [0.0, 0.0, 0.0, 1.0]])
+    z = _unit(_f3(direction))
     if refdir is not None:
-        if refdir_parallel(refdir, z):
+        r = _f3(refdir)
+        if _parallel(r, z):
             raise ValueError("REFDIR is parallel to the feature's axis")
-        x = unit(perpendicular_part(refdir, z))
+        x = _unit(_perp(r, z))
         # A REFDIR close to z leaves a small perpendicular part whose rounding
         # error would show as x not quite perpendicular to z: project again.
-        x = unit(perpendicular_part(x, z))
+        x = _unit(_perp(x, z))
     else:
-        x = default_x(z)
-    y = np.cross(z, x)
-    T[:3, 0], T[:3, 1], T[:3, 2] = x, y, z
-    return T
+        x = _default_x(z)
+    (x0, x1, x2), (z0, z1, z2) = x, z
+    y0, y1, y2 = z1 * x2 - z2 * x1, z2 * x0 - z0 * x2, z0 * x1 - z1 * x0
+    return np.array([[x0, y0, z0, px], [x1, y1, z1, py], [x2, y2, z2, pz], [0.0, 0.0, 0.0, 1.0]])
