@@ -61,37 +61,35 @@ PEER_WHY = {
 
 # --------------------------------------------------------------------------- processes
 
-def run_child(cmd: list[str], timeout: float, stdout_path: str | None = None, env=None) -> dict:
-    """Run cmd; return wall time, exit code, peak memory (KiB) from wait4, stdout, stderr."""
-    out_f = open(stdout_path, "w+b") if stdout_path else tempfile.TemporaryFile()
-    err_f = tempfile.TemporaryFile()
-    t0 = time.perf_counter()
-    p = subprocess.Popen(cmd, stdout=out_f, stderr=err_f, stdin=subprocess.DEVNULL, env=env, cwd=ROOT)
-    killed = threading.Event()
+class _Spawner:
+    """bench/_spawn.py, started while the harness is still small (see its docstring)."""
 
-    def _kill():
-        killed.set()
-        try:
-            p.kill()
-        except OSError:
-            pass
+    proc: subprocess.Popen | None = None
 
-    timer = threading.Timer(timeout, _kill)
-    timer.start()
-    try:
-        _, status, ru = os.wait4(p.pid, 0)
-    finally:
-        timer.cancel()
-    wall = time.perf_counter() - t0
-    p.returncode = os.waitstatus_to_exitcode(status)
-    out_f.seek(0)
-    err_f.seek(0)
-    stdout = out_f.read().decode("utf-8", "replace")
-    stderr = err_f.read().decode("utf-8", "replace")
-    out_f.close()
-    err_f.close()
-    return {"wall": wall, "cpu": ru.ru_utime + ru.ru_stime, "rc": p.returncode, "maxrss_kib": ru.ru_maxrss, "stdout": stdout,
-            "stderr": stderr, "timed_out": killed.is_set()}
+    @classmethod
+    def get(cls) -> subprocess.Popen:
+        if cls.proc is None or cls.proc.poll() is not None:
+            cls.proc = subprocess.Popen([sys.executable, os.path.join(BENCH, "_spawn.py")], stdin=subprocess.PIPE,
+                                        stdout=subprocess.PIPE, text=True, bufsize=1)
+        return cls.proc
+
+
+def run_child(cmd: list[str], timeout: float) -> dict:
+    """Run cmd (through the spawner); wall time, CPU time, exit code, the child's own peak
+    memory (KiB, ru_maxrss from wait4), stdout, stderr."""
+    sp = _Spawner.get()
+    d = tempfile.mkdtemp(prefix="rapt-bench-")
+    so, se = os.path.join(d, "out"), os.path.join(d, "err")
+    assert sp.stdin is not None and sp.stdout is not None
+    sp.stdin.write(json.dumps({"cmd": cmd, "cwd": ROOT, "timeout": timeout, "stdout": so, "stderr": se}) + "\n")
+    sp.stdin.flush()
+    rep = json.loads(sp.stdout.readline())
+    with open(so, encoding="utf-8", errors="replace") as fh:
+        rep["stdout"] = fh.read()
+    with open(se, encoding="utf-8", errors="replace") as fh:
+        rep["stderr"] = fh.read()
+    shutil.rmtree(d, ignore_errors=True)
+    return rep
 
 
 def bench_result(stdout: str) -> dict | None:
@@ -443,6 +441,8 @@ def parse_args(argv=None) -> argparse.Namespace:
                    help="largest N to try for a peer (defaults: " +
                         ", ".join(f"{k}={v}" for k, v in PEER_MAX_N.items()) + ")")
     p.add_argument("--out", default=OUT, help="output folder (default bench/out)")
+    p.add_argument("--merge", action="store_true",
+                   help="keep the results of an earlier run in OUT/results.json, replacing those measured again")
     return p.parse_args(argv)
 
 
@@ -465,6 +465,7 @@ def main(argv=None) -> int:
     work = os.path.join(a.out, "work")
     os.makedirs(work, exist_ok=True)
 
+    _Spawner.get()   # before anything big is held
     info = machine()
     print(f"bench: {info['uname']}")
     print(f"bench: cpu {info['cpu']} x {info['cores']}, python {info['python']}, rapt at {info['git']}")
@@ -491,7 +492,9 @@ def main(argv=None) -> int:
             return None
         pn, pt = hist[-1]
         if math.isinf(pt):
-            return f"skipped: N={pn} already timed out"
+            return f"N={pn} already timed out"
+        if pt < 1.0 or n > 100 * pn:
+            return None   # too small (or too far) to extrapolate from: fixed costs dominate
         k = 1.0
         if len(hist) >= 2:
             (qn, qt), _ = hist[-2], hist[-1]
@@ -499,7 +502,7 @@ def main(argv=None) -> int:
                 k = max(1.0, math.log(pt / qt) / math.log(pn / qn))
         est = pt * (n / pn) ** k * (math.log2(max(n, 2)) / math.log2(max(pn, 2)) if k == 1.0 else 1.0)
         if est > limit:
-            return f"skipped: predicted {fmt_t(est)} per run (from N={pn}, growth N^{k:.2g}) > {limit:.0f} s timeout"
+            return f"predicted {fmt_t(est)} per run (from N={pn}, growth N^{k:.2g}) > {limit:.0f} s timeout"
         return None
 
     def record(res: dict, wl: str, n: int) -> None:
@@ -542,7 +545,7 @@ def main(argv=None) -> int:
                     cli = results[-1] if (results and results[-1].get("engine") == "rapt-cli"
                                           and results[-1].get("n") == w.n) else None
                     if cli is not None and cli.get("status") == "timeout":
-                        why_skip = f"skipped: rapt solve timed out at this N ({a.timeout:.0f} s)"
+                        why_skip = f"rapt solve timed out at this N ({a.timeout:.0f} s)"
                     if why_skip:
                         record({"engine": "rapt-api", "status": "skipped", "note": why_skip}, wl, w.n)
                     else:
@@ -577,6 +580,21 @@ def main(argv=None) -> int:
                     os.remove(path)
                 except OSError:
                     pass
+
+    if a.merge:
+        try:
+            with open(os.path.join(a.out, "results.json")) as fh:
+                old_doc = json.load(fh)
+        except (OSError, ValueError):
+            old_doc = {}
+        fresh = {(r.get("workload"), r.get("n"), r.get("engine")) for r in results}
+        kept = [r for r in old_doc.get("results", []) if (r.get("workload"), r.get("n"), r.get("engine")) not in fresh]
+        order = {e: i for i, e in enumerate(("rapt-cli", "rapt-api") + PEERS)}
+        wl_order = {w: i for i, w in enumerate(dict.fromkeys(list(old_doc.get("workloads", [])) + wls))}
+        results = sorted(kept + results, key=lambda r: (wl_order.get(r.get("workload"), 99), r.get("n") or 0,
+                                                        order.get(r.get("engine"), 99)))
+        wls = list(dict.fromkeys(list(old_doc.get("workloads", [])) + wls))
+        sizes = sorted(set(old_doc.get("sizes", [])) | set(sizes))
 
     table = render_table(results)
     mem = api_memory_lines(results)
