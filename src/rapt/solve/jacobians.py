@@ -35,22 +35,30 @@ _EZ = np.array([0.0, 0.0, 1.0])
 
 
 def hat(a: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+    x, y, z = float(a[0]), float(a[1]), float(a[2])
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    a0, a1, a2 = float(a[0]), float(a[1]), float(a[2])
+    b0, b1, b2 = float(b[0]), float(b[1]), float(b[2])
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 def _jp(o: np.ndarray) -> np.ndarray:
     """d(world point) / d xi: [I, -[o]x]."""
-    J = np.zeros((3, 6))
-    J[0, 0] = J[1, 1] = J[2, 2] = 1.0
-    J[:, 3:] = -hat(o)
-    return J
+    x, y, z = float(o[0]), float(o[1]), float(o[2])
+    return np.array([[1.0, 0.0, 0.0, 0.0, z, -y],
+                     [0.0, 1.0, 0.0, -z, 0.0, x],
+                     [0.0, 0.0, 1.0, y, -x, 0.0]])
 
 
 def _jd(z: np.ndarray) -> np.ndarray:
     """d(world direction) / d xi: [0, -[z]x]."""
-    J = np.zeros((3, 6))
-    J[:, 3:] = -hat(z)
-    return J
+    a, b, c = float(z[0]), float(z[1]), float(z[2])
+    return np.array([[0.0, 0.0, 0.0, 0.0, c, -b],
+                     [0.0, 0.0, 0.0, -c, 0.0, a],
+                     [0.0, 0.0, 0.0, b, -a, 0.0]])
 
 
 def _rot_res_and_k(M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -61,7 +69,7 @@ def _rot_res_and_k(M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     K = np.empty((4, 3))
     K[:3] = 0.5 * (tr * _I3 - M)
     K[3] = s
-    return np.r_[s, (3.0 - tr) * 0.5], K
+    return np.array([s[0], s[1], s[2], (3.0 - tr) * 0.5]), K
 
 
 def _ad_inv(T: np.ndarray) -> np.ndarray:
@@ -111,7 +119,7 @@ def _relation(model: Model, term: Term) -> Linear:
             J = np.zeros((7, 6))
             J[:3] = _jp(T[:3, 3])
             J[3:, 3:] = K
-            return np.r_[T[:3, 3], rr], [J]
+            return np.concatenate((T[:3, 3], rr)), [J]
         return Linear(term, _units(("L", 3), ("A", 4)), fix_body)
 
     assert r.a is not None and r.b is not None
@@ -143,7 +151,7 @@ def _relation(model: Model, term: Term) -> Linear:
                 Jb[:3] = _jd(zb)
                 Ja[3] = -za @ _jp(oa) + d @ _jd(za)
                 Jb[3] = za @ _jp(ob)
-                return out(np.r_[za + zb, d @ za], Ja, Jb)
+                return out(np.concatenate((za + zb, (d @ za,))), Ja, Jb)
             return Linear(term, _units(("A", 3), ("L", 1)), ff)
         if fb.kind in (FK.SHAFT, FK.EDGE):
             rad = float(fb.radius or 0.0) if fb.kind is FK.SHAFT else 0.0
@@ -158,7 +166,7 @@ def _relation(model: Model, term: Term) -> Linear:
                 Jb[0] = za @ _jd(zb)
                 Ja[1] = -za @ _jp(oa) + d @ _jd(za)
                 Jb[1] = za @ _jp(ob)
-                return out(np.r_[zb @ za, d @ za - rad], Ja, Jb)
+                return out(np.array([zb @ za, d @ za - rad]), Ja, Jb)
             return Linear(term, _units(("A", 1), ("L", 1)), fl)
 
         def fv(P):  # VERTEX
@@ -167,7 +175,7 @@ def _relation(model: Model, term: Term) -> Linear:
             d = ob - oa
             Ja = (-za @ _jp(oa) + d @ _jd(za))[None, :]
             Jb = (za @ _jp(ob))[None, :]
-            return out(np.r_[d @ za], Ja, Jb)
+            return out(np.array([d @ za]), Ja, Jb)
         return Linear(term, _units(("L", 1)), fv)
 
     if k in (RelationKind.FITS, RelationKind.COAXIAL):
@@ -185,7 +193,7 @@ def _relation(model: Model, term: Term) -> Linear:
             # d(d x za) = -[za]x dd + [d]x dza
             Ja[3:] = Za @ _jp(oa) + hat(d) @ _jd(za)
             Jb[3:] = -Za @ _jp(ob)
-            return out(np.r_[za + sgn * zb, np.cross(d, za)], Ja, Jb)
+            return out(np.concatenate((za + sgn * zb, _cross(d, za))), Ja, Jb)
         return Linear(term, _units(("A", 3), ("L", 3)), fc)
 
     if k is RelationKind.COPLANAR:
@@ -199,7 +207,7 @@ def _relation(model: Model, term: Term) -> Linear:
             Jb[:3] = -_jd(zb)
             Ja[3] = -za @ _jp(oa) + d @ _jd(za)
             Jb[3] = za @ _jp(ob)
-            return out(np.r_[za - zb, d @ za], Ja, Jb)
+            return out(np.concatenate((za - zb, (d @ za,))), Ja, Jb)
         return Linear(term, _units(("A", 3), ("L", 1)), fp)
 
     if k is RelationKind.PARLEL:
@@ -221,7 +229,7 @@ def _relation(model: Model, term: Term) -> Linear:
             Jb[:3] = _jp(Wb[:3, 3])
             Ja[3:, 3:] = -KR
             Jb[3:, 3:] = KR
-            return out(np.r_[Wb[:3, 3] - Wa[:3, 3], rr], Ja, Jb)
+            return out(np.concatenate((Wb[:3, 3] - Wa[:3, 3], rr)), Ja, Jb)
         return Linear(term, _units(("L", 3), ("A", 4)), ffix)
     raise AssertionError(k)
 
@@ -242,7 +250,7 @@ def _action(model: Model, term: Term, act) -> Linear:  # type: ignore[no-untyped
             D = np.zeros((4 + nt, 6))           # d r / d zeta
             D[:4, 3:] = K
             D[4:, :] = _jp(t)[:nt]
-            res = np.r_[rr, t[:2]] if amount is None else np.r_[rr, t[:2], t[2] - amount]
+            res = np.concatenate((rr, t[:2])) if amount is None else np.concatenate((rr, t[:2], (t[2] - amount,)))
             J1 = D @ A
             return res, [-J1, J1]
         n = 6 if act.amount is None else 7
@@ -259,10 +267,10 @@ def _action(model: Model, term: Term, act) -> Linear:  # type: ignore[no-untyped
             D[:3] = _jp(t)
             D[3:6] = _jd(Y[:3, 2])
             if a is None:
-                res = np.r_[t, Y[:3, 2] - _EZ]
+                res = np.concatenate((t, Y[:3, 2] - _EZ))
             else:
                 D[6:8] = _jd(Y[:3, 0])[:2]
-                res = np.r_[t, Y[:3, 2] - _EZ, Y[0, 0] - math.cos(a), Y[1, 0] - math.sin(a)]
+                res = np.concatenate((t, Y[:3, 2] - _EZ, (Y[0, 0] - math.cos(a), Y[1, 0] - math.sin(a))))
             J1 = D @ A
             return res, [-J1, J1]
         return Linear(term, _units(("L", 3), ("A", 3 if act.amount is None else 5)), tw)
@@ -280,7 +288,7 @@ def _identity(term: Term) -> Linear:
         J1[:3] = _jp(P[1][:3, 3])
         J0[3:, 3:] = -KR
         J1[3:, 3:] = KR
-        return np.r_[P[1][:3, 3] - P[0][:3, 3], rr], [J0, J1]
+        return np.concatenate((P[1][:3, 3] - P[0][:3, 3], rr)), [J0, J1]
     return Linear(term, _units(("L", 3), ("A", 4)), ident)
 
 
@@ -302,7 +310,7 @@ def _grip(term: Term) -> Linear:
         db[3:, 3:] = KR
         Ja = da @ _ad_inv(H0)
         Jb = db @ _ad_inv(H1)
-        return np.r_[B[:3, 3] - A[:3, 3], rr], [-Ja, Ja, -Jb, Jb]
+        return np.concatenate((B[:3, 3] - A[:3, 3], rr)), [-Ja, Ja, -Jb, Jb]
     return Linear(term, _units(("L", 3), ("A", 4)), grip)
 
 

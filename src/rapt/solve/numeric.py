@@ -59,6 +59,8 @@ SAME_BRANCH = 1e-6        # two solutions closer than this (mm / L, rad) are one
 MAX_BRANCHES = 64
 _DENSE_MAX = 400          # columns up to which the normal equations are solved densely
 
+Matrix = "np.ndarray | sp.csr_matrix"
+
 
 # ---------------------------------------------------------------- the least-squares system
 class System:
@@ -76,11 +78,13 @@ class System:
         cols: list[np.ndarray] = []
         scales: list[np.ndarray] = []
         self._slots: list[list[int]] = []
+        offsets: list[int] = []
         r0 = 0
         colscale = np.r_[np.full(3, L), np.ones(3)]
         self._colscale = colscale
         for lin in lins:
             m = lin.length_rows.size
+            offsets.append(r0)
             scales.append(np.where(lin.length_rows, 1.0 / L, 1.0))
             slots = []
             for k in lin.keys:
@@ -92,10 +96,13 @@ class System:
             self._slots.append(slots)
             r0 += m
         self.nrows = r0
+        self._offsets = offsets
+        self.dense = self.ncols <= _DENSE_MAX
         self._rows = np.concatenate(rows) if rows else np.zeros(0, dtype=int)
         self._cols = np.concatenate(cols) if cols else np.zeros(0, dtype=int)
         self.rowscale = np.concatenate(scales) if scales else np.zeros(0)
         self.length_rows = np.concatenate([lin.length_rows for lin in lins]) if lins else np.zeros(0, bool)
+        self._colscale_all = np.tile(colscale, nroots)
 
     def poses(self, roots: list[np.ndarray], with_fixed: bool = True) -> dict[Key, np.ndarray]:
         out = dict(self.fixed) if with_fixed else {}
@@ -103,21 +110,30 @@ class System:
             out[k] = roots[c] if n2r is None else roots[c] @ n2r
         return out
 
-    def evaluate(self, roots: list[np.ndarray], jac: bool = True) -> tuple[np.ndarray, sp.csr_matrix | None]:
-        """Scaled residual and (optionally) the scaled Jacobian w.r.t. x = (v / L, w) per root."""
+    def evaluate(self, roots: list[np.ndarray], jac: bool = True) -> tuple[np.ndarray, Matrix | None]:
+        """Scaled residual and (optionally) the scaled Jacobian w.r.t. x = (v / L, w) per root:
+        a dense array for small systems, a CSR matrix for large ones."""
         poses = self.poses(roots)
         res: list[np.ndarray] = []
         vals: list[np.ndarray] = []
-        for lin, slots in zip(self.lins, self._slots):
+        Jd = np.zeros((self.nrows, self.ncols)) if (jac and self.dense) else None
+        for lin, slots, r0 in zip(self.lins, self._slots, self._offsets):
             r, blocks = lin.evaluate([poses[k] for k in lin.keys])
             res.append(r)
             if jac:
                 for c, B in zip(slots, blocks):
                     if c >= 0:
-                        vals.append(B.ravel())
+                        if Jd is not None:
+                            Jd[r0:r0 + r.size, 6 * c:6 * c + 6] += B
+                        else:
+                            vals.append(B.ravel())
         r = np.concatenate(res) * self.rowscale if res else np.zeros(0)
         if not jac:
             return r, None
+        if Jd is not None:
+            Jd *= self.rowscale[:, None]
+            Jd *= self._colscale_all[None, :]
+            return r, Jd
         if vals:
             v = np.concatenate(vals)
             # scale rows (lengths / L) and columns (v in units of L)
@@ -131,15 +147,34 @@ class System:
         out = []
         for i, P in enumerate(roots):
             xi = dx[6 * i:6 * i + 6] * self._colscale
-            out.append(tf.exp(xi) @ P)
+            out.append(_exp(xi) @ P)
         return out
+
+
+def _exp(xi: np.ndarray) -> np.ndarray:
+    """exp of the twist (v, w) as a 4x4 matrix (Rodrigues, series near zero)."""
+    v, w = xi[:3], xi[3:]
+    th2 = float(w @ w)
+    W = np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+    W2 = W @ W
+    if th2 < 1e-12:
+        a, b, c = 1.0 - th2 / 6.0, 0.5 - th2 / 24.0, 1.0 / 6.0 - th2 / 120.0
+    else:
+        th = math.sqrt(th2)
+        a = math.sin(th) / th
+        b = (1.0 - math.cos(th)) / th2
+        c = (th - math.sin(th)) / (th2 * th)
+    T = np.eye(4)
+    T[:3, :3] += a * W + b * W2
+    T[:3, 3] = v + b * (W @ v) + c * (W2 @ v)
+    return T
 
 
 @dataclass
 class Fit:
     roots: list[np.ndarray]
     residual: np.ndarray     # scaled
-    J: sp.csr_matrix | None
+    J: "np.ndarray | sp.csr_matrix | None"
     iterations: int
 
     @property
@@ -151,10 +186,10 @@ class Fit:
         return self.error <= ACCEPT_TOL
 
 
-def _solve_normal(A: sp.csr_matrix, g: np.ndarray, lam: float) -> np.ndarray:
+def _solve_normal(A, g: np.ndarray, lam: float) -> np.ndarray:  # type: ignore[no-untyped-def]
     n = A.shape[0]
-    if n <= _DENSE_MAX:
-        M = A.toarray()
+    if not sp.issparse(A) or n <= _DENSE_MAX:
+        M = A.toarray() if sp.issparse(A) else A.copy()
         M[np.diag_indices(n)] += lam
         try:
             return np.linalg.solve(M, -g)
@@ -173,15 +208,25 @@ def levenberg_marquardt(system: System, roots: list[np.ndarray], max_iter: int =
     mu, nu = 1e-3, 2.0
     it = 0
     stall = 0
+    history: list[float] = []
     while it < max_iter:
         if r.size == 0 or float(np.max(np.abs(r))) < 1e-15:
             break
+        history.append(cost)
+        # stuck away from zero (a local minimum, or crawling along a valley): give up
+        if it >= 10 and cost > 0.98 * history[-6] and float(np.max(np.abs(r))) > 1e-6:
+            break
         it += 1
         assert J is not None
-        Jt = J.T.tocsr()
-        A = Jt @ J
-        g = Jt @ r
-        dmax = float(A.diagonal().max()) if A.nnz else 1.0
+        if sp.issparse(J):
+            Jt = J.T.tocsr()
+            A = Jt @ J
+            g = Jt @ r
+            dmax = float(A.diagonal().max()) if A.nnz else 1.0
+        else:
+            A = J.T @ J
+            g = J.T @ r
+            dmax = float(np.max(np.diag(A))) if A.size else 1.0
         lam = mu * max(dmax, 1e-12)
         dx = _solve_normal(A, g, lam)
         if not np.all(np.isfinite(dx)):
@@ -216,7 +261,7 @@ def levenberg_marquardt(system: System, roots: list[np.ndarray], max_iter: int =
 
 
 # ---------------------------------------------------------------- freedom
-def null_basis(J: sp.csr_matrix | np.ndarray) -> np.ndarray:
+def null_basis(J) -> np.ndarray:  # type: ignore[no-untyped-def]
     """Orthonormal basis (columns) of the null space of J (scaled coordinates)."""
     Jd = J.toarray() if sp.issparse(J) else np.asarray(J)
     n = Jd.shape[1]
