@@ -41,8 +41,9 @@ def compose_cosets(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Compos
     """
     H2t = c2.group.conjugate(c1.rep)
     H = _structure.product_subgroup(c1.group, H2t, tol)
-    dim = _structure.product_dim(c1.group, H2t, tol)
-    return Composition(None if H is None else Coset(H, c1.rep @ c2.rep), dim)
+    if H is not None:  # the product is the subgroup H: its dimension is H's (tests hold them equal)
+        return Composition(Coset(H, c1.rep @ c2.rep), H.dim)
+    return Composition(None, _structure.product_dim(c1.group, H2t, tol))
 
 
 def product_dim(H1: Subgroup, H2: Subgroup, tol: Tolerance = DEFAULT_TOL) -> int:

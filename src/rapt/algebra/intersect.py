@@ -61,7 +61,7 @@ def intersect(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Intersectio
     """
     H1, H2 = c1.group, c2.group
     Kg = intersect_subgroups(H1, H2, tol)
-    conditions = 6 - (H1.dim + H2.dim - Kg.dim)
+    conditions = 6 - (H1._dim + H2._dim - Kg._dim)
     R1, t1 = split(c1.rep)
     R2, t2 = split(c2.rep)
     Rd = V.matmul_t(R2, R1)
@@ -71,15 +71,18 @@ def intersect(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Intersectio
     coset = None
     if ok:
         coset = Coset(Kg, join(V.matmul(r, R1), V.add(V.matvec(r, t1), t)))
-    return Intersection(
+    # Frozen dataclass: fill __dict__ directly (the generated __init__ costs more than the rest).
+    out = object.__new__(Intersection)
+    out.__dict__.update(
         coset=coset,
         conditions=conditions,
         violation=max(lin, ang),
         consistent=ok,
-        redundant=ok and Kg.dim in (H1.dim, H2.dim),
+        redundant=ok and (Kg._dim == H1._dim or Kg._dim == H2._dim),
         violation_linear=lin,
         violation_angular=ang,
     )
+    return out
 
 
 # -- the solver -----------------------------------------------------------------------------
@@ -100,7 +103,7 @@ def solve(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tuple
         return _two_full(H1, H2, Rd, td, tol)
     th1 = th2 = 0.0
     ang = 0.0
-    L1, L2 = H1.translations, H2.translations
+    L1, L2 = H1._L, H2._L
     Ls = sub_sum(L1, L2, tol)
     if k1 == 0 and k2 == 0:
         r1 = r2 = V.IDENTITY

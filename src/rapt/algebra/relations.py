@@ -23,8 +23,8 @@ import numpy as np
 from . import _vec as V
 from . import subgroups as sg
 from .cosets import Coset
-from .subgroups import Subgroup, join, split
-from .transforms import check_transform, rotation, translation
+from .subgroups import Subgroup, join
+from .transforms import check_transform, checked_rows, rotation, translation
 
 _EZ = (0.0, 0.0, 1.0)
 _O = (0.0, 0.0, 0.0)
@@ -37,17 +37,16 @@ _E = sg.identity()
 
 
 def _relation(G0: Subgroup, Fa: np.ndarray, Fb: np.ndarray, opposed: bool) -> Coset:
-    Fa = check_transform(Fa, "feature frame of a")
-    Fb = check_transform(Fb, "feature frame of b")
+    (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3), _ = checked_rows(Fa, "feature frame of a")
+    (d0, d1, d2, d3), (e0, e1, e2, e3), (f0, f1, f2, f3), _ = checked_rows(Fb, "feature frame of b")
     # A = Fa (@ half turn about x when opposed), rep = A Fb^-1: in plain floats, which for
     # 4x4 is much cheaper than numpy (the half turn negates A's y and z columns).
-    Ra, ta = split(Fa)
     if opposed:
-        (x0, y0, z0), (x1, y1, z1), (x2, y2, z2) = Ra
-        Ra = ((x0, -y0, -z0), (x1, -y1, -z1), (x2, -y2, -z2))
-    Rb, tb = split(Fb)
-    R = V.matmul_t(Ra, Rb)
-    return Coset(G0._conjugate(Ra, ta), join(R, V.sub(ta, V.matvec(R, tb))))
+        a1, a2, b1, b2, c1, c2 = -a1, -a2, -b1, -b2, -c1, -c2
+    Ra = ((a0, a1, a2), (b0, b1, b2), (c0, c1, c2))
+    ta = (a3, b3, c3)
+    R = V.matmul_t(Ra, ((d0, d1, d2), (e0, e1, e2), (f0, f1, f2)))
+    return Coset(G0._conjugate(Ra, ta), join(R, V.sub(ta, V.matvec(R, (d3, e3, f3)))))
 
 
 def against_faces(Fa: np.ndarray, Fb: np.ndarray) -> Coset:

@@ -141,6 +141,7 @@ class Subgroup:
     _rd: int = field(repr=False)
     _ld: int = field(repr=False)
     _dim: int = field(repr=False)
+    _L: Subspace = field(repr=False)  # ``translations``, stored: read on every intersection
 
     def __init__(self, kind: SubgroupKind, direction: ArrayLike, point: ArrayLike, pitch: float = 0.0) -> None:
         if not isinstance(kind, SubgroupKind):
@@ -167,8 +168,9 @@ class Subgroup:
 
     def _set(self, kind: SubgroupKind, u: Vec, c: Vec, pitch: float) -> None:
         rd, ld, dim, _, _, _ = _KIND_DATA[kind]
+        L = (ld, u if ld == 1 or ld == 2 else V.ZERO)
         # Frozen only blocks __setattr__; filling __dict__ directly is the cheap way in.
-        self.__dict__.update(kind=kind, pitch=pitch, _u=u, _c=c, _rd=rd, _ld=ld, _dim=dim)
+        self.__dict__.update(kind=kind, pitch=pitch, _u=u, _c=c, _rd=rd, _ld=ld, _dim=dim, _L=L)
 
     @classmethod
     def _fast(cls, kind: SubgroupKind, u: Vec = V.ZERO, c: Vec = V.ZERO, pitch: float = 0.0) -> Subgroup:
@@ -200,8 +202,7 @@ class Subgroup:
     @property
     def translations(self) -> Subspace:
         """L, the subspace of pure translations in the group."""
-        d = self._ld
-        return (d, self._u if d in (1, 2) else V.ZERO)
+        return self._L
 
     @property
     def screw_offset(self) -> Vec:
@@ -261,7 +262,7 @@ class Subgroup:
         else:
             Rm = R
             off = V.sub(c, V.matvec(R, c))
-        tm = V.add(off, project_onto(self.translations, V.sub(t, off)))
+        tm = V.add(off, project_onto(self._L, V.sub(t, off)))
         return Rm, tm
 
     def project(self, T: np.ndarray) -> np.ndarray:

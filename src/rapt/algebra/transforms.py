@@ -198,6 +198,16 @@ def check_transform(T: object, name: str = "transform", tol: float = 1e-6) -> np
     return A
 
 
+def checked_rows(T: object, name: str = "transform", tol: float = 1e-6) -> list[list[float]]:
+    """``check_transform(T).tolist()``, reading a float array only once."""
+    if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64:
+        rows: list[list[float]] = T.tolist()
+        if _rigid_rows(rows, tol):
+            return rows
+    checked: list[list[float]] = check_transform(T, name, tol).tolist()
+    return checked
+
+
 def _rigid_rows(rows: list[list[float]], tol: float) -> bool:
     """True if the 4x4 rows are finite, bottom row (0, 0, 0, 1), rotation proper orthonormal."""
     (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3), (d0, d1, d2, d3) = rows
