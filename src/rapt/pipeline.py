@@ -4,7 +4,9 @@
 """
 from __future__ import annotations
 
+import gc
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -42,8 +44,27 @@ class Solved:
     timing: dict[str, float] = field(default_factory=dict)
 
 
+@contextmanager
+def _no_cyclic_gc():  # type: ignore[no-untyped-def]
+    """The stages build many small objects and few cycles: without this the cyclic
+    collector's full passes, each over the whole growing heap, make large programs
+    superlinear. The previous state is restored afterwards."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def check_source(source: str, filename: str = "<input>") -> Checked:
     """Parse and check a program; never raises on bad input."""
+    with _no_cyclic_gc():
+        return _check_source(source, filename)
+
+
+def _check_source(source: str, filename: str) -> Checked:
     t0 = time.perf_counter()
     diags = Diagnostics(source=source, filename=filename)
     program = parse(source, diags)
@@ -84,8 +105,13 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
 
 
 def solve_source(source: str, filename: str = "<input>", options: SolveOptions | None = None) -> Solved:
+    with _no_cyclic_gc():
+        return _solve_source(source, filename, options)
+
+
+def _solve_source(source: str, filename: str, options: SolveOptions | None) -> Solved:
     t0 = time.perf_counter()
-    checked = check_source(source, filename)
+    checked = _check_source(source, filename)
     solution = None
     t1 = time.perf_counter()
     if checked.model is not None:
