@@ -86,19 +86,19 @@ def transpose(m: Mat) -> Mat:
 
 def matmul(a: Mat, b: Mat) -> Mat:
     (b00, b01, b02), (b10, b11, b12), (b20, b21, b22) = b
-    rows = []
-    for x, y, z in a:
-        rows.append((x * b00 + y * b10 + z * b20, x * b01 + y * b11 + z * b21, x * b02 + y * b12 + z * b22))
-    return (rows[0], rows[1], rows[2])
+    (x0, y0, z0), (x1, y1, z1), (x2, y2, z2) = a
+    return ((x0 * b00 + y0 * b10 + z0 * b20, x0 * b01 + y0 * b11 + z0 * b21, x0 * b02 + y0 * b12 + z0 * b22),
+            (x1 * b00 + y1 * b10 + z1 * b20, x1 * b01 + y1 * b11 + z1 * b21, x1 * b02 + y1 * b12 + z1 * b22),
+            (x2 * b00 + y2 * b10 + z2 * b20, x2 * b01 + y2 * b11 + z2 * b21, x2 * b02 + y2 * b12 + z2 * b22))
 
 
 def matmul_t(a: Mat, b: Mat) -> Mat:
     """a @ b^T."""
-    b0, b1, b2 = b
-    rows = []
-    for r in a:
-        rows.append((dot(r, b0), dot(r, b1), dot(r, b2)))
-    return (rows[0], rows[1], rows[2])
+    (b00, b01, b02), (b10, b11, b12), (b20, b21, b22) = b
+    (x0, y0, z0), (x1, y1, z1), (x2, y2, z2) = a
+    return ((x0 * b00 + y0 * b01 + z0 * b02, x0 * b10 + y0 * b11 + z0 * b12, x0 * b20 + y0 * b21 + z0 * b22),
+            (x1 * b00 + y1 * b01 + z1 * b02, x1 * b10 + y1 * b11 + z1 * b12, x1 * b20 + y1 * b21 + z1 * b22),
+            (x2 * b00 + y2 * b01 + z2 * b02, x2 * b10 + y2 * b11 + z2 * b12, x2 * b20 + y2 * b21 + z2 * b22))
 
 
 def rot(u: Vec, theta: float) -> Mat:
