@@ -89,8 +89,16 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
     scale = model_scale(model)
     tol = DEFAULT_TOL.scaled(scale)
     network = build_network(model)
-    reduction = reduce_network(network, diags, max_cycle=options.max_cycle, tol=tol)
-    if diags.has_errors:
+    reduction = reduce_network(network, diags, max_cycle=options.max_cycle, tol=tol, report=False)
+    if reduction.conflicts:
+        from rapt.reduce.conflicts import emit, minimal_sources
+
+        def conflicts_in(sub: Model) -> bool:
+            return bool(reduce_network(build_network(sub), Diagnostics(), max_cycle=options.max_cycle,
+                                       tol=tol, report=False).conflicts)
+
+        conflict = reduction.conflicts[0]
+        emit(conflict, diags, minimal_sources(model, conflict, conflicts_in))
         return None
     solution, residue = solve_symbolic(model, network, reduction, diags, tol, scale, explain=options.explain)
     if (residue.nodes or residue.statements) and options.numeric:

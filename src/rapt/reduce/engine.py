@@ -19,6 +19,7 @@ from rapt.algebra.tolerance import DEFAULT_TOL, Tolerance
 from rapt.diagnostics import Diagnostics
 from rapt.network.graph import Cell, Network
 from rapt.reduce.chaining import chain_pass
+from rapt.reduce.conflicts import emit
 from rapt.reduce.merge import merge
 from rapt.reduce.solution import insert, new_link
 from rapt.reduce.state import Absorbed, Conflict, State
@@ -47,8 +48,10 @@ def _drain_merges(st: State) -> None:
 
 
 def reduce_network(
-    net: Network, diags: Diagnostics, *, max_cycle: int = 4, tol: Tolerance = DEFAULT_TOL
+    net: Network, diags: Diagnostics, *, max_cycle: int = 4, tol: Tolerance = DEFAULT_TOL, report: bool = True
 ) -> Reduction:
+    """Reduce to a fixed point. A conflict stops it; with `report` it is also put in `diags`
+    with every statement behind it (callers that can minimise the set pass False)."""
     st = State(net, diags, tol)
     cells: dict[int, Cell] = {}
     for sl in net.stated:
@@ -69,4 +72,7 @@ def reduce_network(
         if not chain_pass(st, max_cycle) and not st.merge_queue:
             break
     st.counts["rounds"] = rounds
+    if report:
+        for c in st.conflicts:
+            emit(c, diags)
     return Reduction(net, st.absorbed, st.conflicts, st.counts, st)

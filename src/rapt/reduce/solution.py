@@ -23,20 +23,12 @@ def new_link(a: int, b: int, cell: Cell, left: np.ndarray | None = None, right: 
 
 
 def report_conflict(st: State, message: str, violation: float, *provs: Provenance) -> None:
+    """Record a conflict with the statements behind it; `conflicts.emit` reports it."""
     found: dict[tuple[int, int, str], Source] = {}
     for p in provs:
         for src in p.sources():
             found[(src.line, src.column, src.text)] = src
-    sources = tuple(found[k] for k in sorted(found))
-    st.conflicts.append(Conflict(message, violation, sources))
-    stated = [s for s in sources if s.line]
-    lines = ", ".join(str(s.line) for s in stated)
-    span = Span.at(stated[0].line, stated[0].column) if stated else None
-    notes = tuple((f"involved: {s.text}", Span.at(s.line, s.column)) for s in stated[1:])
-    st.diags.report(
-        Severity.ERROR, Code.INCONSISTENT, span, notes,
-        message=f"{message}; violated by {violation:.3g} (statements on lines {lines})",
-    )
+    st.conflicts.append(Conflict(message, violation, tuple(found[k] for k in sorted(found))))
 
 
 def _single_relation(prov: Provenance) -> Source | None:

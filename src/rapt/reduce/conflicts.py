@@ -1,0 +1,68 @@
+"""Conflicts found by the reduction, reported with a small set of statements.
+
+The provenance of the two links that cannot meet names every statement behind
+them: a sufficient set, often more than needed. Deletion filtering over its
+relations (keep one out; if the rest still conflict, it was not needed) gives a
+minimal set of relations; the actions involved are named as well (an implied
+"stays put" is named by the action it comes from).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Callable
+
+from rapt.diagnostics import Code, Diagnostics, Severity, Span
+from rapt.model import Model
+from rapt.network.provenance import Source
+from rapt.reduce.state import Conflict
+
+_MAX_FILTER = 24   # larger sets are reported as found
+
+
+def emit(conflict: Conflict, diags: Diagnostics, sources: list[Source] | None = None) -> None:
+    stated = sorted({(s.line, s.column, s.text): s for s in (sources or list(conflict.sources)) if s.line}.values(),
+                    key=lambda s: (s.line, s.column))
+    lines = ", ".join(str(s.line) for s in stated)
+    span = Span.at(stated[0].line, stated[0].column) if stated else None
+    notes = tuple((f"involved: {s.text}", Span.at(s.line, s.column)) for s in stated[1:])
+    diags.report(
+        Severity.ERROR, Code.INCONSISTENT, span, notes,
+        message=f"{conflict.message}; violated by {conflict.violation:.3g} (statements on lines {lines})",
+    )
+
+
+def _as_statements(model: Model, sources: tuple[Source, ...]) -> tuple[set[int], list[Source]]:
+    """Relation indices among the sources, and the action statements (identities mapped to theirs)."""
+    by_pos = {(r.span.line, r.span.column): i for i, r in enumerate(model.relations)}
+    acts = {(a.span.line, a.span.column): a for a in model.actions}
+    rels: set[int] = set()
+    actions: dict[tuple[int, int], Source] = {}
+    for s in sources:
+        key = (s.line, s.column)
+        if s.kind == "relation" and key in by_pos:
+            rels.add(by_pos[key])
+        elif key in acts:
+            a = acts[key]
+            actions[key] = Source("action", a.span.line, a.span.column, a.text)
+    return rels, list(actions.values())
+
+
+def minimal_sources(model: Model, conflict: Conflict, conflicts_in: Callable[[Model], bool]) -> list[Source]:
+    """A minimal conflicting set of relations (by deletion filtering), plus the actions involved."""
+    rels, actions = _as_statements(model, conflict.sources)
+    if not rels or len(rels) > _MAX_FILTER:
+        return list(conflict.sources)
+
+    def sub(keep: set[int]) -> Model:
+        return replace(model, relations=[r for i, r in enumerate(model.relations) if i in keep])
+
+    if not conflicts_in(sub(rels)):
+        return list(conflict.sources)
+    needed = set(rels)
+    for i in sorted(rels):
+        trial = needed - {i}
+        if trial and conflicts_in(sub(trial)):
+            needed = trial
+    out = [Source("relation", model.relations[i].span.line, model.relations[i].span.column, model.relations[i].text)
+           for i in sorted(needed)]
+    return out + actions
