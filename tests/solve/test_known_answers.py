@@ -42,6 +42,9 @@ def test_known_answer(path):
             named.update(s.line for _, s in d.notes if s is not None)
         missing = set(want.get("conflict_lines", ())) - named
         assert not missing, (missing, [d.message for d in errs])
+        # deletion filtering: nothing beyond the minimal set is named
+        if want.get("conflict_lines"):
+            assert named == set(want["conflict_lines"]), (named, want["conflict_lines"])
         return
     sol = solved.solution
     assert sol is not None and sol.complete, sol.residue if sol else None
