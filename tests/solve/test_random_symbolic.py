@@ -78,3 +78,18 @@ def test_thousand_body_chain_solves_fully_symbolically():
         assert sol.dof(*key) == 0
         np.testing.assert_allclose(sol.pose(*key), pose, atol=1e-7)
     oracle.assert_all_hold(solved.model, _poses(sol), tol=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_random_inconsistent_tasks_name_the_conflict(seed):
+    task = generate(seed, 8, family="tree", inconsistent=True)
+    solved = solve_source(task.source)
+    errors = solved.diagnostics.errors
+    assert errors and all(d.code.value == "inconsistent" for d in errors)
+    assert solved.solution is None
+    named = set()
+    for d in errors:
+        named.add(d.span.line)
+        named.update(s.line for _, s in d.notes if s is not None)
+    assert task.perturbed_line in named
+    assert named <= set(task.conflict_lines), (named, task.conflict_lines)
