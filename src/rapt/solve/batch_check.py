@@ -27,7 +27,7 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
     rels = model.relations
     n = len(rels)
     size = np.zeros(n)
-    groups: dict[tuple[RK, FK | None], list[int]] = {}
+    groups: dict[tuple[RelationKind, FeatureKind | None], list[int]] = {}
     for i, r in enumerate(rels):
         if r.kind is RK.FIX_BODY:
             groups.setdefault((RK.FIX_BODY, None), []).append(i)
@@ -49,7 +49,10 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
             pa, pb = poses[(r.a.body, r.situation)], poses[(r.b.body, r.situation)]  # type: ignore[union-attr]
             if kind is RK.AGAINST and fa.kind is not FK.FACE:
                 fa, fb, pa, pb = fb, fa, pb, pa
-            Pa.append(pa), Pb.append(pb), Fa.append(fa.feature2body), Fb.append(fb.feature2body)
+            Pa.append(pa)
+            Pb.append(pb)
+            Fa.append(fa.feature2body)
+            Fb.append(fb.feature2body)
             rad.append(fb.radius or 0.0)
         Wa = np.einsum("nij,njk->nik", np.stack(Pa), np.stack(Fa))
         Wb = np.einsum("nij,njk->nik", np.stack(Pb), np.stack(Fb))

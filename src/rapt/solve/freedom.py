@@ -218,10 +218,10 @@ def describe_twists(basis: np.ndarray, near: np.ndarray | None = None) -> str:
     if k == 6:
         return "any position"
     W = basis[:, 3:]
-    _, s, vt = np.linalg.svd(W.T, full_matrices=True) if k else (None, np.zeros(0), None)
+    _, s, vt = np.linalg.svd(W.T, full_matrices=True)
     r = int(np.sum(s > 1e-8))
     # combinations of the basis with no rotation: the pure translations in the span
-    trans = (vt[r:] @ basis)[:, :3] if vt is not None else np.zeros((0, 3))
+    trans = (vt[r:] @ basis)[:, :3]
     t = trans.shape[0]
     if r == 0:
         if t == 1:
