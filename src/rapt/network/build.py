@@ -23,11 +23,19 @@ def _source(kind: str, item: Relation | Action) -> Source:
     return Source(kind, item.span.line, item.span.column, item.text)
 
 
-def _relation_coset(model: Model, r: Relation):  # -> Coset | None
+def _relation_coset(model: Model, r: Relation, cache: dict[tuple[object, ...], object]):  # -> Coset | None
+    """The relation's coset; equal geometry gives the very same object (parts repeat in
+    assemblies, and the reducer's intersection cache keys on object identity)."""
     assert r.a is not None and r.b is not None
     fa, fb = model.feature(r.a), model.feature(r.b)
-    A, B = fa.feature2body, fb.feature2body
-    kinds = {fa.kind, fb.kind}
+    key = (r.kind, fa.kind, fb.kind, fa.feature2body.tobytes(), fb.feature2body.tobytes())
+    if key not in cache:
+        cache[key] = _relation_coset_of(r, fa.kind, fb.kind, fa.feature2body, fb.feature2body)
+    return cache[key]
+
+
+def _relation_coset_of(r: Relation, ka: FeatureKind, kb: FeatureKind, A, B):  # type: ignore[no-untyped-def]
+    kinds = {ka, kb}
     if r.kind is RelationKind.AGAINST:
         return rel.against_faces(A, B) if kinds == {FeatureKind.FACE} else None
     if r.kind is RelationKind.FITS:
@@ -99,6 +107,7 @@ def build_network(model: Model) -> Network:
             net.add_node(b, s)
     node = net.node_of
     stated = net.stated
+    cosets: dict[tuple[object, ...], object] = {}
 
     for i, r in enumerate(model.relations):
         src = _source("relation", r)
@@ -108,7 +117,7 @@ def build_network(model: Model) -> Network:
             continue
         assert r.a is not None and r.b is not None
         na, nb = node[(r.a.body, r.situation)], node[(r.b.body, r.situation)]
-        coset = _relation_coset(model, r)
+        coset = _relation_coset(model, r, cosets)
         if coset is None:
             net.non_coset.append(NonCoset(i, na, nb, src))
         else:

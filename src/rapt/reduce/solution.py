@@ -90,7 +90,7 @@ def _self_loop(st: State, link: Link) -> None:
 def _solve_pair(st: State, old: Link, new: Link) -> None:
     st.counts["solution"] += 1
     c_new = new.coset if new.a == old.a else new.coset.inverse()
-    res = intersect(old.coset, c_new, st.tol)
+    res = st.intersect(old.coset, c_new)
     if not res.consistent:
         report_conflict(
             st, f"{st.net.name(old.a)} and {st.net.name(old.b)} cannot be related as stated",

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rapt.algebra import Coset, Intersection, intersect
 from rapt.algebra.tolerance import Tolerance
 from rapt.diagnostics import Diagnostics
 from rapt.network.graph import Link, Network
@@ -43,6 +44,18 @@ class State:
     # path compression for root(): node -> (an ancestor, node2ancestor); never stale,
     # since an ancestor absorbed later is followed further
     _shortcut: dict[int, tuple[int, np.ndarray]] = field(default_factory=dict)
+    # intersections of the very same coset objects (repeated parts state identical links);
+    # the entries keep their operands alive, so the ids stay valid
+    _meets: dict[tuple[int, int], tuple[Coset, Coset, Intersection]] = field(default_factory=dict)
+
+    def intersect(self, c1: Coset, c2: Coset) -> Intersection:
+        key = (id(c1), id(c2))
+        hit = self._meets.get(key)
+        if hit is None:
+            hit = (c1, c2, intersect(c1, c2, self.tol))
+            if len(self._meets) < 4096:
+                self._meets[key] = hit
+        return hit[2]
 
     def root(self, node: int) -> tuple[int, np.ndarray | None]:
         """The surviving node that `node` was folded into, and node2root (None = identity)."""
