@@ -8,7 +8,7 @@ import argparse
 import sys
 from typing import Sequence, TextIO
 
-from rapt.diagnostics import render_all
+from rapt.diagnostics import Code, render_all
 
 
 class _Parser(argparse.ArgumentParser):
@@ -105,6 +105,8 @@ def _solve(args: argparse.Namespace, source: str, out: TextIO, err: TextIO) -> i
         if len(diags):
             err.write(render_all(diags) + "\n")
         out.write(text)
+    if any(d.code is Code.BAD_BRANCH for d in diags.errors):
+        return 2  # a usage error: the program is fine, the option is not
     return 1 if diags.has_errors else 0
 
 

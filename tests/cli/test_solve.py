@@ -77,3 +77,16 @@ def test_usage_errors_exit_2(tmp_path):
     assert run("solve")[0] == 2
     assert run("solve", str(tmp_path / "missing.rapt"))[0] == 2
     assert run("solve", str(PEG), "--format", "xml")[0] == 2
+
+
+def test_branch_picks_another_discrete_solution_and_bad_branch_is_a_usage_error():
+    wall = ROOT / "examples" / "pin_against_wall.rapt"
+    code0, out0, _ = run("solve", str(wall), "--format", "json")
+    code1, out1, _ = run("solve", str(wall), "--format", "json", "--branch", "1")
+    assert code0 == code1 == 0
+    d0, d1 = json.loads(out0), json.loads(out1)
+    assert d0["branches"] == d1["branches"] == 2 and (d0["branch"], d1["branch"]) == (0, 1)
+    p0 = np.array(d0["situations"][0]["bodies"]["BLOCK"]["pose"])
+    p1 = np.array(d1["situations"][0]["bodies"]["BLOCK"]["pose"])
+    assert not np.allclose(p0, p1)
+    assert run("solve", str(wall), "--branch", "5")[0] == 2
