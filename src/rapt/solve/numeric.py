@@ -46,6 +46,7 @@ from rapt.diagnostics import Code, Diagnostics, Severity, Span
 from rapt.model import Model
 from rapt.network.graph import WORLD, Network
 from rapt.reduce import Reduction
+from rapt.solve.blas import single_threaded
 from rapt.solve.check import Key, Term, statement_terms
 from rapt.solve.freedom import describe_twists
 from rapt.solve.jacobians import Linear, linearize
@@ -437,6 +438,21 @@ def _subsystem(group: Group, unknown: list[int], lins: list[Linear], roots: list
     return System(lins, inst, fixed, len(unknown), group.system.L)
 
 
+def _near(c: int, within: set[int], neighbours, depth: int) -> set[int]:  # type: ignore[no-untyped-def]
+    """Roots of `within` at most `depth` statements away from c."""
+    seen = {c}
+    frontier = [c]
+    for _ in range(depth):
+        nxt = []
+        for x in frontier:
+            for y in neighbours(x):
+                if y in within and y not in seen:
+                    seen.add(y)
+                    nxt.append(y)
+        frontier = nxt
+    return seen
+
+
 def _incremental(group: Group, rng: np.random.Generator, starts: int) -> list[np.ndarray]:
     """Place the roots one at a time, outward from the settled bodies: each new root against the
     statements that tie it to what is placed (multistart on its own six coordinates), and the
@@ -474,13 +490,37 @@ def _incremental(group: Group, rng: np.random.Generator, starts: int) -> list[np
         one = _subsystem(group, [c], lins, current)
         best = _multistart(one, [current[c]], starts, rng, max_iter=60)
         current[c] = best.roots[0]
-        if not best.ok and len(placed) > 1:
-            ids = sorted(placed)
-            all_lins = [sysm.lins[j] for j in range(len(sysm.lins)) if set(roots_of[j]) <= placed]
-            joint = _subsystem(group, ids, all_lins, current)
-            f = _multistart(joint, [current[i] for i in ids], 2 * starts, rng, max_iter=100)
-            for i, P in zip(ids, f.roots):
-                current[i] = P
+        # a loop closes that the new root alone cannot: move the placed roots near it too,
+        # widening the neighbourhood until the statements among the placed ones hold
+        depth = 1
+        while not best.ok and len(placed) > 1:
+            ids = _near(c, placed, neighbours, depth)
+            order_ids = sorted(ids)
+            lins = [sysm.lins[j] for j in range(len(sysm.lins))
+                    if set(roots_of[j]) <= placed and set(roots_of[j]) & ids]
+            joint = _subsystem(group, order_ids, lins, current)
+            seeds_j = [current[i] for i in order_ids]
+            best = levenberg_marquardt(joint, seeds_j, max_iter=100)
+            if not best.ok:
+                # the new root turned about (the others where they are), then everything shaken
+                at = order_ids.index(c)
+                for st in _starts([current[c]], sysm.L, starts, rng):
+                    trial = list(seeds_j)
+                    trial[at] = st[0]
+                    f = levenberg_marquardt(joint, trial, max_iter=60)
+                    if f.error < best.error:
+                        best = f
+                    if best.ok:
+                        break
+            if not best.ok:
+                f = _multistart(joint, seeds_j, starts, rng, max_iter=60)
+                if f.error < best.error:
+                    best = f
+            if best.ok or len(ids) == len(placed):
+                for i, P in zip(sorted(ids), best.roots):
+                    current[i] = P
+                break
+            depth *= 2
     return current
 
 
@@ -515,7 +555,7 @@ class Branch:
 def _solve_group(group: Group, starts: int, rng: np.random.Generator) -> tuple[list[Branch], Fit]:
     """Branches found (first the seed's), and the best fit (for a conflict report)."""
     sysm = group.system
-    fit = levenberg_marquardt(sysm, list(group.seeds), max_iter=200)
+    fit = levenberg_marquardt(sysm, list(group.seeds), max_iter=200 if len(group.roots) <= 10 else 40)
     if not fit.ok:
         # far from the seed: build it up body by body
         f = levenberg_marquardt(sysm, _incremental(group, rng, starts), max_iter=200)
@@ -558,6 +598,13 @@ def _isolated(fit: Fit, sysm: System, nroots: int) -> bool:
 # ---------------------------------------------------------------- entry point
 def solve_residue(model: Model, net: Network, red: Reduction, solution: Solution, residue, diags: Diagnostics,
                   options) -> Solution:  # type: ignore[no-untyped-def]
+    """Solve what the symbolic stage left (`residue`); errors go to `diags`."""
+    with single_threaded():
+        return _solve_residue(model, net, red, solution, residue, diags, options)
+
+
+def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solution, residue, diags: Diagnostics,
+                   options) -> Solution:  # type: ignore[no-untyped-def]
     from rapt.solve.solver import model_scale
 
     L = max(1.0, model_scale(model))
