@@ -10,9 +10,14 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+from rapt.algebra.tolerance import DEFAULT_TOL
 from rapt.diagnostics import Diagnostics
 from rapt.model import Model
 from rapt.model.build import build_model
+from rapt.network.build import build_network
+from rapt.reduce.conflicts import emit, minimal_sources
+from rapt.reduce.engine import reduce_network
+from rapt.solve.solver import model_scale, report_residue, solve_symbolic, with_attached_freedom
 from rapt.syntax import parse
 from rapt.syntax.ast import Program
 
@@ -80,19 +85,12 @@ def _check_source(source: str, filename: str) -> Checked:
 
 def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None = None) -> "Solution | None":
     """From a checked model to every body's pose in every situation."""
-    from rapt.algebra.tolerance import DEFAULT_TOL
-    from rapt.network.build import build_network
-    from rapt.reduce.engine import reduce_network
-    from rapt.solve.solver import model_scale, report_residue, solve_symbolic, with_attached_freedom
-
     options = options or SolveOptions()
     scale = model_scale(model)
     tol = DEFAULT_TOL.scaled(scale)
     network = build_network(model)
     reduction = reduce_network(network, diags, max_cycle=options.max_cycle, tol=tol, report=False)
     if reduction.conflicts:
-        from rapt.reduce.conflicts import emit, minimal_sources
-
         def conflicts_in(sub: Model) -> bool:
             return bool(reduce_network(build_network(sub), Diagnostics(), max_cycle=options.max_cycle,
                                        tol=tol, report=False).conflicts)

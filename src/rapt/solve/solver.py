@@ -19,16 +19,12 @@ from rapt.solve.result import Method, Placement, SituationResult, Solution
 
 
 def model_scale(model: Model) -> float:
-    """The size of the task in mm: the largest feature coordinate (at least 1)."""
-    m = 1.0
-    for body in model.bodies.values():
-        for f in body.features.values():
-            x, y, z = f.feature2body[:3, 3].tolist()
-            m = max(m, abs(x), abs(y), abs(z), f.radius or 0.0)
-    for a in model.actions:
-        if a.amount is not None:
-            m = max(m, abs(a.amount))
-    return m
+    """The size of the task in mm: the largest feature coordinate or radius, or move (at least 1)."""
+    origins = [f.feature2body[:3, 3] for body in model.bodies.values() for f in body.features.values()]
+    m = float(np.max(np.abs(np.stack(origins)))) if origins else 1.0
+    radii = [f.radius for body in model.bodies.values() for f in body.features.values() if f.radius is not None]
+    amounts = [abs(a.amount) for a in model.actions if a.amount is not None]
+    return max([1.0, m, *radii, *amounts])
 
 
 @dataclass
