@@ -27,35 +27,37 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
     rels = model.relations
     n = len(rels)
     size = np.zeros(n)
-    groups: dict[tuple[RelationKind, FeatureKind | None], list[int]] = {}
+    # one pass: per (kind, other feature kind) the indices and the arrays to stack
+    groups: dict[tuple[RelationKind, FeatureKind | None], tuple[list[int], list[np.ndarray], ...]] = {}
+    features = {name: body.features for name, body in model.bodies.items()}
     for i, r in enumerate(rels):
         if r.kind is RK.FIX_BODY:
-            groups.setdefault((RK.FIX_BODY, None), []).append(i)
+            g = groups.setdefault((RK.FIX_BODY, None), ([], []))
+            g[0].append(i)
+            g[1].append(poses[(r.body, r.situation)])  # type: ignore[index]
             continue
-        assert r.a is not None and r.b is not None
-        ka, kb = model.feature(r.a).kind, model.feature(r.b).kind
-        other = kb if ka is FK.FACE else ka
-        groups.setdefault((r.kind, other if r.kind is RK.AGAINST else None), []).append(i)
-    for (kind, other), idx in groups.items():
+        fa = features[r.a.body][r.a.feature]  # type: ignore[union-attr]
+        fb = features[r.b.body][r.b.feature]  # type: ignore[union-attr]
+        pa, pb = poses[(r.a.body, r.situation)], poses[(r.b.body, r.situation)]  # type: ignore[union-attr]
+        if r.kind is RK.AGAINST and fa.kind is not FK.FACE:
+            fa, fb, pa, pb = fb, fa, pb, pa
+        g = groups.setdefault((r.kind, fb.kind if r.kind is RK.AGAINST else None), ([], [], [], [], [], []))
+        g[0].append(i)
+        g[1].append(pa)
+        g[2].append(pb)
+        g[3].append(fa.feature2body)
+        g[4].append(fb.feature2body)
+        g[5].append(fb.radius or 0.0)  # type: ignore[arg-type]
+    for (kind, other), data in groups.items():
+        idx = data[0]
         if kind is RK.FIX_BODY:
-            P = np.stack([poses[(rels[i].body, rels[i].situation)] for i in idx])  # type: ignore[index]
+            P = np.stack(data[1])
             size[idx] = np.maximum(np.max(np.abs(P[:, :3, 3]), axis=1),
                                    _rot_defect(np.broadcast_to(np.eye(3), (len(idx), 3, 3)), P[:, :3, :3]))
             continue
-        Pa, Pb, Fa, Fb, rad = [], [], [], [], []
-        for i in idx:
-            r = rels[i]
-            fa, fb = model.feature(r.a), model.feature(r.b)  # type: ignore[arg-type]
-            pa, pb = poses[(r.a.body, r.situation)], poses[(r.b.body, r.situation)]  # type: ignore[union-attr]
-            if kind is RK.AGAINST and fa.kind is not FK.FACE:
-                fa, fb, pa, pb = fb, fa, pb, pa
-            Pa.append(pa)
-            Pb.append(pb)
-            Fa.append(fa.feature2body)
-            Fb.append(fb.feature2body)
-            rad.append(fb.radius or 0.0)
-        Wa = np.einsum("nij,njk->nik", np.stack(Pa), np.stack(Fa))
-        Wb = np.einsum("nij,njk->nik", np.stack(Pb), np.stack(Fb))
+        _, Pa, Pb, Fa, Fb, rad = data
+        Wa = np.matmul(np.stack(Pa), np.stack(Fa))
+        Wb = np.matmul(np.stack(Pb), np.stack(Fb))
         oa, za, ob, zb = Wa[:, :3, 3], Wa[:, :3, 2], Wb[:, :3, 3], Wb[:, :3, 2]
         d = ob - oa
         dist = np.einsum("ni,ni->n", d, za)
