@@ -5,6 +5,8 @@ use the per-statement terms.
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from rapt.model import ActionKind, FeatureKind, Model, RelationKind
@@ -28,7 +30,7 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
     n = len(rels)
     size = np.zeros(n)
     # one pass: per (kind, other feature kind) the indices and the arrays to stack
-    groups: dict[tuple[RelationKind, FeatureKind | None], tuple[list[int], list[np.ndarray], ...]] = {}
+    groups: dict[tuple[RelationKind, FeatureKind | None], tuple[list[Any], ...]] = {}
     features = {name: body.features for name, body in model.bodies.items()}
     for i, r in enumerate(rels):
         if r.kind is RK.FIX_BODY:
@@ -47,7 +49,7 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
         g[2].append(pb)
         g[3].append(fa.feature2body)
         g[4].append(fb.feature2body)
-        g[5].append(fb.radius or 0.0)  # type: ignore[arg-type]
+        g[5].append(fb.radius or 0.0)
     for (kind, other), data in groups.items():
         idx = data[0]
         if kind is RK.FIX_BODY:
