@@ -17,7 +17,7 @@ from rapt.model.build import build_model
 from rapt.network.build import build_network
 from rapt.reduce.conflicts import emit, minimal_sources
 from rapt.reduce.engine import reduce_network
-from rapt.solve.solver import model_scale, report_residue, solve_symbolic, with_attached_freedom
+from rapt.solve.solver import model_scale, report_residue, solve_symbolic, describe_numeric_freedom
 from rapt.syntax import parse
 from rapt.syntax.ast import Program
 
@@ -103,7 +103,7 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
         from rapt.solve.numeric import solve_residue
 
         solution = solve_residue(model, network, reduction, solution, residue, diags, options)
-        solution = with_attached_freedom(solution, network, reduction, residue)
+        solution = describe_numeric_freedom(solution)
     if diags.has_errors:
         return None
     report_residue(solution, residue, model, diags)

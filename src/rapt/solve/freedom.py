@@ -200,12 +200,16 @@ def _nearest_axis(rot: np.ndarray, trans: np.ndarray, near: np.ndarray) -> np.nd
     """The same rotation modulo the span's translations, its axis moved as near `near` as they allow."""
     v, w = rot[:3], rot[3:]
     nw2 = float(np.dot(w, w))
-    # the axis point of (v + T a, w) is w x (v + T a) / |w|^2: choose a to approach `near`
-    A = np.cross(w, trans).T / nw2 if trans.size else np.zeros((3, 0))  # columns: w x t_i / |w|^2
-    b = near - np.cross(w, v) / nw2
-    a, *_ = np.linalg.lstsq(A, b, rcond=None) if A.size else (np.zeros(0),)
+    # the axis point of (v + T a, w) is w x (v + T a) / |w|^2: choose a to approach `near`.
+    # Translations along the axis do not move it (their column is zero): leave them out.
+    cols = [t for t in trans if np.linalg.norm(np.cross(w, t)) > 1e-9 * np.sqrt(nw2) * np.linalg.norm(t)]
+    if not cols:
+        return rot
+    T = np.array(cols)
+    A = np.cross(w, T).T / nw2
+    a, *_ = np.linalg.lstsq(A, near - np.cross(w, v) / nw2, rcond=None)
     out = rot.copy()
-    out[:3] = v + (trans.T @ a if trans.size else 0.0)
+    out[:3] = v + T.T @ a
     return out
 
 

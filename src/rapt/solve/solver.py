@@ -13,7 +13,7 @@ from rapt.reduce import Reduction
 from rapt.solve.batch_check import batched_violations
 from rapt.solve.check import Violation
 from rapt.solve.blocks import residue_nodes
-from rapt.solve.freedom import Freedom, _orth as orthonormal_twists, compute_freedoms, describe_twists
+from rapt.solve.freedom import Freedom, compute_freedoms, describe_twists
 from rapt.solve.placement import Placed, instance_pose, place_nodes
 from rapt.solve.result import Method, Placement, SituationResult, Solution
 
@@ -35,7 +35,6 @@ class Residue:
     statements: list[Violation]     # statements not satisfied by the symbolic placement
     non_coset: list[int]            # indices of relations that are no coset
     component_of: dict[int, int]    # node -> itself (the numeric back end's view of `nodes`)
-    attach: dict[int, np.ndarray]   # node -> world twists its fixed world-side neighbour may still make
 
 
 def _residue(net: Network, red: Reduction, placed: Placed, free: dict[int, Freedom],
@@ -66,18 +65,6 @@ def _residue(net: Network, red: Reduction, placed: Placed, free: dict[int, Freed
     return nodes
 
 
-def _attach(nodes: set[int], placed: Placed, free: dict[int, Freedom]) -> dict[int, np.ndarray]:
-    """For each numeric node, the freedom of the nearest settled node on its world side."""
-    out: dict[int, np.ndarray] = {}
-    for n in nodes:
-        a = placed.parent.get(n)
-        while a is not None and a in nodes:
-            a = placed.parent.get(a)
-        if a is not None and a != WORLD and a in free:
-            out[n] = free[a].twists
-    return out
-
-
 def solve_symbolic(
     model: Model, net: Network, red: Reduction, diags: Diagnostics, tol: Tolerance, scale: float, *,
     explain: str | None = None,
@@ -88,7 +75,7 @@ def solve_symbolic(
     bad = batched_violations(model, poses, scale)
     numeric_nodes = _residue(net, red, placed, free, bad) if bad or net.non_coset else set()
     residue = Residue(numeric_nodes, bad, [nc.relation for nc in net.non_coset],
-                      {n: n for n in placed.pose}, _attach(numeric_nodes, placed, free))
+                      {n: n for n in placed.pose})
 
     situations = []
     for sit in model.situations:
@@ -113,27 +100,18 @@ def solve_symbolic(
     return solution, residue
 
 
-def with_attached_freedom(solution: Solution, net: Network, red: Reduction, residue: Residue) -> Solution:
-    """Numeric nodes may also move with the settled node they hang from: add that freedom,
-    and describe each numeric freedom with its axes placed near the body."""
+def describe_numeric_freedom(solution: Solution) -> Solution:
+    """Words for each numeric body's freedom, its axes placed near the body."""
     situations = []
     for s in solution.situations:
         bodies = {}
         for name, p in s.bodies.items():
-            root, _ = red.root(net.node_of[(name, s.index)])
-            extra = residue.attach.get(root)
             if p.method is Method.NUMERIC:
                 basis = p.twists if p.twists is not None else np.zeros((0, 6))
-                if extra is not None and extra.size:
-                    basis = orthonormal_twists(np.vstack([basis, extra]), model_scale_of(p))
-                p = replace(p, dof=basis.shape[0], twists=basis, freedom=describe_twists(basis, p.pose[:3, 3]))
+                p = replace(p, freedom=describe_twists(basis, p.pose[:3, 3]))
             bodies[name] = p
         situations.append(SituationResult(s.index, s.name, bodies))
     return Solution(situations, solution.residue, solution.explanations, solution.branches, solution.branch)
-
-
-def model_scale_of(p: Placement) -> float:
-    return max(1.0, float(np.max(np.abs(p.pose[:3, 3]))))
 
 
 def report_residue(solution: Solution, residue: Residue, model: Model, diags: Diagnostics) -> None:
