@@ -9,6 +9,7 @@ that is not a coset, or is already everything (dim 6), ends that path.
 from __future__ import annotations
 
 from rapt.algebra import Coset, compose_cosets, intersect
+from rapt.network.blocks import biconnected_blocks
 from rapt.network.graph import Link
 from rapt.network.provenance import Provenance, derived
 from rapt.reduce.solution import refine, report_conflict
@@ -45,10 +46,25 @@ def _paths(st: State, closing: Link, max_cycle: int):  # yields (chained coset o
         yield from walk(n1, first.coset_from(a), [first.prov], {a, n1})
 
 
+def _on_cycles(st: State) -> set[int]:
+    """Nodes of the blocks with a cycle: a link between nodes of different blocks, or in a
+    block of two nodes (a bridge), closes no cycle and need not be searched."""
+    live = {n for n in range(len(st.net.adj)) if st.net.adj[n]}
+    out: set[int] = set()
+    for block in biconnected_blocks({n: st.net.adj[n] for n in live}):
+        if len(block) >= 3:
+            out |= block
+    return out
+
+
 def chain_pass(st: State, max_cycle: int) -> bool:
     """Search cycles through the changed links; True when any link was replaced."""
     todo = [lk for lk in st.changed if st.net.link(lk.a, lk.b) is lk]
     st.changed.clear()
+    if not todo:
+        return False
+    cyclic = _on_cycles(st)
+    todo = [lk for lk in todo if lk.a in cyclic and lk.b in cyclic]
     progress = False
     for closing in todo:
         if st.conflicts:

@@ -69,9 +69,18 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
     for c in cyclic:
         if c == WORLD:
             out.update(_by_linearisation(net, placed, c, scale))
-    # trees from the world, in placement order (parents first)
+    # trees from the world, in placement order (parents first); a random point of a
+    # node's feasible set is drawn only when a child's product is not one coset
     sample: dict[int, np.ndarray] = {WORLD: np.eye(4)}
     span: dict[int, np.ndarray] = {WORLD: np.zeros((0, 6))}
+
+    def sample_of(n: int) -> np.ndarray:
+        if n not in sample:
+            w = placed.world_coset.get(n)
+            assert w is not None  # nodes without a coset get their sample when placed
+            sample[n] = w.element(rng.uniform(-1.0, 1.0, w.dim))
+        return sample[n]
+
     for node in placed.pose:
         if node == WORLD or node in out:
             continue
@@ -86,12 +95,11 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
         local = link.coset_from(parent)
         if wc is not None:
             basis = wc.group.basis()
-            sample[node] = wc.element(rng.uniform(-1.0, 1.0, wc.dim))
             span[node] = basis
             out[node] = Freedom(wc.dim, wc.describe(), basis)
             continue
         # not one coset: generic rank of the product at a random point
-        Sx = sample[parent]
+        Sx = sample_of(parent)
         h = local.group.element(rng.uniform(-1.0, 1.0, local.dim))
         added = (tf.adjoint(Sx @ h) @ local.group.basis().T).T if local.dim else np.zeros((0, 6))
         basis = _orth(np.vstack([span[parent], added]), scale)
