@@ -8,7 +8,7 @@ from typing import Iterator
 from rapt.diagnostics.codes import Code
 
 
-@dataclass(frozen=True, order=True)
+@dataclass(frozen=True, order=True, slots=True)
 class Span:
     """A region of the source: 1-based line and column, end exclusive."""
 
@@ -28,7 +28,7 @@ class Severity(Enum):
     NOTE = "note"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Diagnostic:
     severity: Severity
     code: Code

@@ -13,7 +13,7 @@ from rapt.diagnostics import Span
 from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Feature:
     name: str
     kind: FeatureKind
@@ -23,20 +23,20 @@ class Feature:
     span: Span
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Body:
     name: str
     features: dict[str, Feature]  # in declaration order
     span: Span
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class FeatureRef:
     body: str
     feature: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Relation:
     """A relation stated in one situation. For FIX_BODY, `a` and `b` are None."""
 
@@ -56,7 +56,7 @@ class Relation:
         return (self.a.body, self.b.body)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Action:
     """The action that ends situation `situation` and starts `situation + 1`.
 
@@ -74,7 +74,7 @@ class Action:
     text: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Situation:
     index: int
     name: str

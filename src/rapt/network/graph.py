@@ -24,7 +24,7 @@ EYE = np.eye(4)
 EYE.setflags(write=False)
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
 class Cell:
     """The value a link (or all links of one grasp) holds: a coset and its provenance."""
 
@@ -37,7 +37,7 @@ class Cell:
         return len(self.links) > 1
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
 class Link:
     a: int
     b: int
@@ -77,7 +77,7 @@ class Link:
         return coset_b2a.transport(li, ri)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class NonCoset:
     """A relation that is no coset (a face against a shaft, edge or vertex).
 
@@ -90,7 +90,7 @@ class NonCoset:
     source: Source
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class StatedLink:
     """A link as the program states it; `tie` groups the links of one grasp."""
 

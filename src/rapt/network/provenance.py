@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Source:
     """A statement of the program a link comes from."""
 
@@ -18,7 +18,7 @@ class Source:
     text: str
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Provenance:
     rule: str                               # "statement", "solution", "merge", "chain"
     parents: tuple["Provenance", ...] = ()

@@ -13,7 +13,7 @@ from rapt.network.graph import Link, Network
 from rapt.network.provenance import Provenance, Source
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Absorbed:
     """Node `node` was folded into `into`: P_node = P_into @ node2into."""
 
@@ -22,7 +22,7 @@ class Absorbed:
     prov: Provenance
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Conflict:
     message: str
     violation: float

@@ -24,19 +24,19 @@ from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
 NO_SPAN = Span(0, 0, 0, 0)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Name:
     text: str  # upper case
     span: Span
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Number:
     value: float
     span: Span
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Triple:
     x: float
     y: float
@@ -56,7 +56,7 @@ class GeometryKind(Enum):
     VECTOR = "VECTOR"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class GeometryDef:
     """`NAME = POINT/ x, y, z` or `NAME = VECTOR/ x, y, z` (or another name)."""
 
@@ -67,7 +67,7 @@ class GeometryDef:
     text: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class FeatureRef:
     """`FEATURE OF BODY`."""
 
@@ -76,7 +76,7 @@ class FeatureRef:
     span: Span
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class FeatureDecl:
     """`NAME = KIND/ point[, direction][, radius][, REFDIR, refdir]` inside a BODY block.
 
@@ -94,7 +94,7 @@ class FeatureDecl:
     text: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class BodyDecl:
     """`NAME = BODY/`, its features, `TERBOD`. `span` covers the whole block."""
 
@@ -106,7 +106,7 @@ class BodyDecl:
     text: str             # the header statement
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class RelationStmt:
     """A relation; for FIX_BODY `a` and `b` are None and `body` is set."""
 
@@ -118,7 +118,7 @@ class RelationStmt:
     text: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class ActionStmt:
     """An action. For GRASP/RELEASE, `body` is the holder and `other` the part."""
 
@@ -131,7 +131,7 @@ class ActionStmt:
     text: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class SituStmt:
     name: Name
     span: Span
@@ -141,7 +141,7 @@ class SituStmt:
 Statement = Union[GeometryDef, BodyDecl, RelationStmt, ActionStmt, SituStmt]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Program:
     statements: tuple[Statement, ...]
     fini: Span | None     # the FINI statement, if any
