@@ -75,14 +75,10 @@ def _self_loop(st: State, link: Link) -> None:
     if not res.consistent:
         report_conflict(st, f"{st.net.name(link.a)} cannot satisfy its own relation", res.violation, link.prov)
         return
-    if link.cell.links:  # a grasp: the shared pose is now known
+    if link.cell.links:  # a grasp cell: this view of it must hold at the identity
         assert res.coset is not None
-        sibling = link.cell.links[0]
-        link.cell.links.append(link)
         if res.coset.dim < link.cell.coset.dim:
-            refine(st, link, res.coset, derived("solution", link.prov))
-        link.cell.links.remove(link)
-        st.touch(sibling)
+            refine(st, link, res.coset, derived("solution", link.prov))  # touches the cell's other links
     else:
         _warn_redundant(st, link.prov)
 
@@ -117,8 +113,7 @@ def _solve_pair(st: State, old: Link, new: Link) -> None:
     if d < keep.dim:
         refine(st, keep, joint, derived("solution", keep.prov, drop.prov))
     if drop.cell is keep.cell:
-        _detach(drop)
-        st.deferred.append(drop)   # one grasp seen twice on a pair: checked after placement
+        _detach(drop)   # one grasp seen twice on a pair; the final check tests it as stated
         return
     if drop.cell.tied:
         _fold_cell(st, keep, drop)
@@ -145,8 +140,7 @@ def _fold_cell(st: State, keep: Link, drop: Link) -> None:
         pre, post = np.linalg.inv(dl) @ kl, kr @ np.linalg.inv(dr)
     else:
         # (dl D dr)^-1 = kl K kr -> D = dl^-1 (kl K kr)^-1 dr^-1: not a left/right transport of K
-        _detach(drop)
-        st.deferred.append(drop)
+        _detach(drop)   # not a left/right view of keep's cell; the final check tests it
         return
     _detach(drop)
     for lk in list(drop.cell.links):

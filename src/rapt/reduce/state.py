@@ -39,7 +39,6 @@ class State:
     changed: set[Link] = field(default_factory=set)   # links to search cycles through
     conflicts: list[Conflict] = field(default_factory=list)
     redundant: list[Source] = field(default_factory=list)
-    deferred: list[Link] = field(default_factory=list)  # tied links the rules could not fold
     counts: Counter[str] = field(default_factory=Counter)
     # path compression for root(): node -> (an ancestor, node2ancestor); never stale,
     # since an ancestor absorbed later is followed further
