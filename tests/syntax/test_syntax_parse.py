@@ -109,3 +109,12 @@ def test_friendly_messages_for_the_common_mistakes() -> None:
     assert messages("B = BODY/\n S = SHAFT/ 0,0,0, 0,0,1\nTERBOD\n") == [
         "a SHAFT needs a radius after its axis: SHAFT/ point, axis, radius [, REFDIR, vector]"]
     assert messages("AGANST / A OF B, C OF D\n") == ["unknown statement AGANST; did you mean AGAINST?"]
+
+
+def test_a_nameless_body_or_feature_says_it_needs_a_name() -> None:
+    for text in ("BODY\n", "BODY/\n", "FACE/ 0,0,0, 0,0,1\n"):
+        diags = Diagnostics(source=text)
+        parse(text, diags)
+        (d,) = diags.errors
+        assert "needs a name" in d.message and "did you mean" not in d.message, d.message
+        assert d.span is not None and (d.span.line, d.span.column) == (1, 1)

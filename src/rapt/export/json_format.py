@@ -6,6 +6,7 @@ Added: per body "method" (symbolic, numeric, unresolved) and "twists"; top level
 from __future__ import annotations
 
 import json
+import re
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -49,5 +50,10 @@ def to_dict(solved: "Solved") -> dict[str, Any]:
     return out
 
 
+_FLAT_LIST = re.compile(r"\[\n\s*([^\[\]{}]*?)\n\s*\]")
+
+
 def to_json_text(solved: "Solved") -> str:
-    return json.dumps(to_dict(solved), indent=1)
+    """Indented, with every list of plain values (a pose row, say) on one line."""
+    text = json.dumps(to_dict(solved), indent=1)
+    return _FLAT_LIST.sub(lambda m: "[" + re.sub(r",\n\s*", ", ", m.group(1)) + "]", text)

@@ -551,7 +551,7 @@ def parse(source: str, diags: Diagnostics) -> A.Program:
                 out.append(body.close(stmt.span))
                 body = None
                 continue
-            if head in DEFINITION_WORDS and second.kind is Tok.SLASH:
+            if head in DEFINITION_WORDS and second.kind in (Tok.SLASH, Tok.END):
                 raise p.fail(first.span, f"a {head} needs a name: NAME = {head}/ ...")
             if head in DEFINITION_WORDS + ALL_HEADS or second.kind is not Tok.NAME \
                     or second.value not in DEFINITION_WORDS:
