@@ -17,6 +17,7 @@ import numpy as np
 
 from rapt.algebra import transforms as tf
 from rapt.algebra.tolerance import Tolerance
+from rapt.network.blocks import biconnected_blocks
 from rapt.network.graph import EYE, WORLD, Network
 from rapt.solve.placement import Placed
 
@@ -61,18 +62,45 @@ def _components(net: Network, placed: Placed) -> dict[int, tuple[int, int, bool]
     return {c: (nodes[c], links.get(c, 0), tied.get(c, False)) for c in nodes}
 
 
+def _linearised_part(net: Network, placed: Placed) -> set[int]:
+    """World-component nodes whose freedom needs the linearisation: those on a cycle the
+    reduction left (a block of three or more nodes) or on a grasp cell shared by several
+    links, and their placement ancestors. Everything else hangs below them as a tree."""
+    world_nodes = {n for n, c in placed.component.items() if c == WORLD}
+    adj = {n: {m for m in net.adj[n] if m in world_nodes} for n in world_nodes}
+    seeds: set[int] = set()
+    for block in biconnected_blocks(adj):
+        if len(block) >= 3:
+            seeds |= block
+    for link in net.links.values():
+        if link.cell.tied and link.a in world_nodes:
+            seeds.update((link.a, link.b))
+    part: set[int] = set()
+    for n in seeds:
+        while n != WORLD and n not in part:
+            part.add(n)
+            n = placed.parent.get(n, WORLD)
+    return part
+
+
 def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float, seed: int = 1) -> dict[int, Freedom]:
     rng = np.random.default_rng(seed)
     comps = _components(net, placed)
     out: dict[int, Freedom] = {}
-    cyclic = {c for c, (n, m, tied) in comps.items() if m > n - 1 or tied}
-    for c in cyclic:
-        if c == WORLD:
-            out.update(_by_linearisation(net, placed, c, scale))
+    linear: set[int] = set()
+    n_world, m_world, tied_world = comps.get(WORLD, (1, 0, False))
+    if m_world > n_world - 1 or tied_world:
+        linear = _linearised_part(net, placed)
+        out.update(_by_linearisation(net, placed, linear, scale))
     # trees from the world, in placement order (parents first); a random point of a
-    # node's feasible set is drawn only when a child's product is not one coset
+    # node's feasible set is drawn only when a child's product is not one coset. Below a
+    # linearised node the path product is no longer the feasible set: use the spans.
     sample: dict[int, np.ndarray] = {WORLD: np.eye(4)}
     span: dict[int, np.ndarray] = {WORLD: np.zeros((0, 6))}
+    for n in linear:
+        sample[n] = placed.pose[n]
+        span[n] = out[n].twists
+    below_linear: set[int] = set()
 
     def sample_of(n: int) -> np.ndarray:
         if n not in sample:
@@ -88,8 +116,10 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
         if comp != WORLD:
             out[node] = Freedom(6, _FREE, np.eye(6))
             continue
-        wc = placed.world_coset.get(node)
         parent = placed.parent[node]
+        if parent in linear or parent in below_linear:
+            below_linear.add(node)
+        wc = None if node in below_linear else placed.world_coset.get(node)
         link = net.link(parent, node)
         assert link is not None
         local = link.coset_from(parent)
@@ -106,8 +136,12 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
         sample[node] = Sx @ h @ local.rep
         span[node] = basis
         k = basis.shape[0]
-        parts = _path_parts(net, placed, node)
-        out[node] = Freedom(k, f"{k} degrees of freedom, not a single motion group: " + "; then ".join(parts), basis)
+        if node in below_linear:
+            out[node] = Freedom(k, describe_twists(basis, placed.pose[node][:3, 3]), basis)
+        else:
+            parts = _path_parts(net, placed, node)
+            out[node] = Freedom(k, f"{k} degrees of freedom, not a single motion group: " + "; then ".join(parts),
+                                basis)
     return out
 
 
@@ -125,15 +159,15 @@ def _path_parts(net: Network, placed: Placed, node: int, limit: int = 4) -> list
     return parts
 
 
-def _by_linearisation(net: Network, placed: Placed, comp: int, scale: float) -> dict[int, Freedom]:
-    """DOF from the null space of the linearised link constraints of one component."""
-    nodes = [n for n, c in placed.component.items() if c == comp and n != WORLD]
+def _by_linearisation(net: Network, placed: Placed, part: set[int], scale: float) -> dict[int, Freedom]:
+    """DOF from the null space of the linearised link constraints among `part` and the world."""
+    nodes = sorted(part)
     col = {n: 6 * i for i, n in enumerate(nodes)}
     cells: dict[int, int] = {}
     ncols = 6 * len(nodes)
     blocks: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray | None, int]] = []
     for link in net.links.values():
-        if placed.component.get(link.a) != comp:
+        if not ((link.a in col or link.a == WORLD) and (link.b in col or link.b == WORLD)):
             continue
         Pa = placed.pose[link.a]
         if link.cell.tied:
@@ -173,7 +207,7 @@ def _by_linearisation(net: Network, placed: Placed, comp: int, scale: float) -> 
         sub = null[col[n]:col[n] + 6, :].T
         basis = _orth(sub, scale)
         d = basis.shape[0]
-        out[n] = Freedom(d, describe_twists(basis) if d else "none: fully determined", basis)
+        out[n] = Freedom(d, describe_twists(basis, placed.pose[n][:3, 3]) if d else "none: fully determined", basis)
     return out
 
 

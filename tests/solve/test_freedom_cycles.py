@@ -1,0 +1,45 @@
+"""Freedom where the reduction leaves a cycle it cannot close (a four-bar linkage), with a
+tree hanging below it: linearised on the cycle, spans below; checked against the oracle."""
+from __future__ import annotations
+
+from rapt.pipeline import solve_source
+from tests.support import oracle
+
+
+def _hinge(a: str, b: str, x: float, y: float, n: int) -> tuple[list[str], list[str], list[str]]:
+    fa = [f"  H{n} = HOLE/ {x},{y},0, 0,0,1, 2", f"  P{n} = FACE/ {x},{y},0, 0,0,1"]
+    fb = [f"  S{n} = SHAFT/ {x},{y},0, 0,0,-1, 2", f"  Q{n} = FACE/ {x},{y},0, 0,0,-1"]
+    rel = [f"FITS / S{n} OF {b}, H{n} OF {a}", f"AGAINST / Q{n} OF {b}, P{n} OF {a}"]
+    return fa, fb, rel
+
+
+def _four_bar_with_a_tail() -> str:
+    # every body drawn in place (pose = identity satisfies every relation): a generic four-bar
+    hinges = [("G", "A", 0, 0), ("A", "B", 10, 0), ("B", "C", 12, 9), ("G", "C", 0, 8), ("C", "D", 5, 5),
+              ("D", "E", 7, 2)]
+    feats: dict[str, list[str]] = {k: [] for k in "GABCDE"}
+    rels: list[str] = []
+    for n, (a, b, x, y) in enumerate(hinges):
+        fa, fb, rel = _hinge(a, b, x, y, n)
+        feats[a] += fa
+        feats[b] += fb
+        rels += rel
+    lines = []
+    for body, fs in feats.items():
+        lines += [f"{body} = BODY/", *fs, "TERBOD"]
+    return "\n".join(lines + ["FIX / G"] + rels) + "\n"
+
+
+def test_four_bar_keeps_one_freedom_and_the_tail_adds_its_hinges():
+    solved = solve_source(_four_bar_with_a_tail())
+    assert not solved.diagnostics.has_errors, [d.message for d in solved.diagnostics]
+    sol = solved.solution
+    assert sol is not None and sol.complete
+    assert {p.method.value for p in sol.situations[0].bodies.values()} == {"symbolic"}
+    poses = {(b, 0): p.pose for b, p in sol.situations[0].bodies.items()}
+    oracle.assert_all_hold(solved.model, poses, tol=1e-9)
+    want = oracle.dof_by_jacobian(solved.model, poses)
+    got = {key: sol.dof(*key) for key in want}
+    assert got == want
+    assert got[("A", 0)] == 1 and got[("B", 0)] == 1 and got[("C", 0)] == 1  # the linkage's one freedom
+    assert got[("D", 0)] == 2 and got[("E", 0)] == 3                          # plus one per hinge below
