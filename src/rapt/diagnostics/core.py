@@ -3,14 +3,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Iterator
+from typing import Iterator, NamedTuple
 
 from rapt.diagnostics.codes import Code
 
 
-@dataclass(frozen=True, order=True, slots=True)
-class Span:
-    """A region of the source: 1-based line and column, end exclusive."""
+class Span(NamedTuple):
+    """A region of the source: 1-based line and column, end exclusive.
+
+    A NamedTuple, not a dataclass: every AST node has one, and this is twice as cheap
+    to make; it is immutable, ordered and hashable all the same."""
 
     line: int
     column: int
@@ -65,18 +67,21 @@ class Diagnostics:
         severity: Severity,
         code: Code,
         span: Span | None,
+        *,
         notes: tuple[tuple[str, Span | None], ...] = (),
         **args: object,
     ) -> Diagnostic:
-        diag = Diagnostic(severity, code, code.format(**args), span, notes)
-        self.items.append(diag)
-        return diag
+        return self._add(Diagnostic(severity, code, code.format(**args), span, notes))
 
     def error(self, code: Code, span: Span | None, **args: object) -> Diagnostic:
-        return self.report(Severity.ERROR, code, span, **args)
+        return self._add(Diagnostic(Severity.ERROR, code, code.format(**args), span))
 
     def warning(self, code: Code, span: Span | None, **args: object) -> Diagnostic:
-        return self.report(Severity.WARNING, code, span, **args)
+        return self._add(Diagnostic(Severity.WARNING, code, code.format(**args), span))
+
+    def _add(self, diag: Diagnostic) -> Diagnostic:
+        self.items.append(diag)
+        return diag
 
     @property
     def has_errors(self) -> bool:

@@ -26,7 +26,7 @@ def emit(conflict: Conflict, diags: Diagnostics, sources: list[Source] | None = 
     span = Span.at(stated[0].line, stated[0].column) if stated else None
     notes = tuple((f"involved: {s.text}", Span.at(s.line, s.column)) for s in stated[1:])
     diags.report(
-        Severity.ERROR, Code.INCONSISTENT, span, notes,
+        Severity.ERROR, Code.INCONSISTENT, span, notes=notes,
         message=f"{conflict.message}; violated by {conflict.violation:.3g} (statements on lines {lines})",
     )
 

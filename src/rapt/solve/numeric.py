@@ -805,6 +805,6 @@ def _report_conflict(model: Model, terms: list[Term], bad: list[Term], poses: di
     lines = needed or order
     spans = [(first_terms[line].text, Span.at(line, first_terms[line].column)) for line in lines]
     notes = tuple((f"involved: {text}", span) for text, span in spans[1:])
-    diags.report(Severity.ERROR, Code.INCONSISTENT, spans[0][1] if spans else None, notes,
+    diags.report(Severity.ERROR, Code.INCONSISTENT, spans[0][1] if spans else None, notes=notes,
                  message=f"no position satisfies them all (least violation {size_txt}); "
                          f"statements on lines {', '.join(str(x) for x in lines)}")
