@@ -75,13 +75,13 @@ def action_residual(model: Model, act: Action, P0: np.ndarray, P1: np.ndarray) -
         t = Y[:3, 3]
         res = [_rot_residual(np.eye(3), Y[:3, :3]), t[:2]]
         if act.amount is not None:
-            res.append([t[2] - act.amount])
+            res.append(np.array([t[2] - act.amount]))
         return np.concatenate(res)
     if act.kind is ActionKind.TWIST:
         res = [Y[:3, 3], Y[:3, 2] - np.array([0.0, 0.0, 1.0])]
         if act.amount is not None:
             a = math.radians(act.amount)
-            res.append([Y[0, 0] - math.cos(a), Y[1, 0] - math.sin(a)])
+            res.append(np.array([Y[0, 0] - math.cos(a), Y[1, 0] - math.sin(a)]))
         return np.concatenate(res)
     raise AssertionError(act.kind)
 
