@@ -6,6 +6,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from rapt.solve.result import Method
+
 if TYPE_CHECKING:
     from rapt.pipeline import Solved
 
@@ -43,7 +45,9 @@ def to_text(solved: "Solved", *, explain: str | None = None) -> str:
         for name, p in s.bodies.items():
             pos = "(" + ", ".join(_num(v) for v in p.pose[:3, 3]) + ")"
             lines.append(f"  {name:<{width}}  {p.dof:>3}  {p.method.value:<10}  {pos:<23}  {_rotation(p.pose[:3, :3])}")
-            if p.dof:
+            if p.method is Method.UNRESOLVED:
+                lines.append(f"  {'':<{width}}       {p.freedom}")
+            elif p.dof:
                 lines.append(f"  {'':<{width}}       free: {p.freedom}")
         lines.append("")
     if sol.branches > 1:

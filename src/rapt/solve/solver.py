@@ -83,12 +83,19 @@ def solve_symbolic(
         for name in model.bodies:
             root, _ = red.root(net.node_of[(name, sit.index)])
             fr: Freedom = free[root] if root != WORLD else Freedom(0, "none: fully determined", np.zeros((0, 6)))
-            method = Method.UNRESOLVED if root in numeric_nodes else Method.SYMBOLIC
-            bodies[name] = Placement(name, sit.index, poses[(name, sit.index)], fr.dof,
-                                     fr.description, method, fr.twists)
+            if root in numeric_nodes:  # the symbolic count is only an upper bound here
+                bodies[name] = Placement(name, sit.index, poses[(name, sit.index)], fr.dof,
+                                         f"not solved: at most {fr.dof} degrees of freedom (see the residue)",
+                                         Method.UNRESOLVED, fr.twists)
+            else:
+                bodies[name] = Placement(name, sit.index, poses[(name, sit.index)], fr.dof,
+                                         fr.description, Method.SYMBOLIC, fr.twists)
         situations.append(SituationResult(sit.index, sit.name, bodies))
     solution = Solution(situations)
+    non_coset_lines = {model.relations[i].span.line for i in residue.non_coset}
     for v in bad:
+        if v.line in non_coset_lines:
+            continue  # said below, once
         solution.residue.append(f"line {v.line}: {v.text} does not hold after the symbolic stage (off by {v.size:.3g})")
     for i in residue.non_coset:
         r = model.relations[i]
@@ -118,7 +125,10 @@ def report_residue(solution: Solution, residue: Residue, model: Model, diags: Di
     """Whatever is still unsolved is said, at its statement, never shown as solved."""
     if not solution.residue:
         return
+    non_coset_lines = {model.relations[i].span.line for i in residue.non_coset}
     for v in residue.statements:
+        if v.line in non_coset_lines:
+            continue
         diags.warning(Code.UNRESOLVED, Span.at(v.line, 1),
                       message=f"{v.text} does not hold after the symbolic stage (off by {v.size:.3g}); not solved")
     for i in residue.non_coset:
