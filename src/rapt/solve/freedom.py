@@ -47,19 +47,16 @@ def _orth(rows: np.ndarray, scale: float) -> np.ndarray:
     return out
 
 
-def _components(net: Network, placed: Placed) -> dict[int, tuple[int, int, bool]]:
-    """component root -> (nodes, links, has a shared grasp cell)."""
-    nodes: dict[int, int] = {}
-    links: dict[int, int] = {}
-    tied: dict[int, bool] = {}
-    for n, c in placed.component.items():
-        nodes[c] = nodes.get(c, 0) + 1
+def _world_has_cycles(net: Network, placed: Placed) -> bool:
+    """Whether the world's component keeps a cycle (more links than a tree) or a shared grasp cell."""
+    nodes = sum(1 for c in placed.component.values() if c == WORLD)
+    links = 0
     for (a, _b), link in net.links.items():
-        c = placed.component[a]
-        links[c] = links.get(c, 0) + 1
-        if link.cell.tied:
-            tied[c] = True
-    return {c: (nodes[c], links.get(c, 0), tied.get(c, False)) for c in nodes}
+        if placed.component[a] == WORLD:
+            links += 1
+            if link.cell.tied:
+                return True
+    return links > nodes - 1
 
 
 def _linearised_part(net: Network, placed: Placed) -> set[int]:
@@ -85,11 +82,9 @@ def _linearised_part(net: Network, placed: Placed) -> set[int]:
 
 def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float, seed: int = 1) -> dict[int, Freedom]:
     rng = np.random.default_rng(seed)
-    comps = _components(net, placed)
     out: dict[int, Freedom] = {}
     linear: set[int] = set()
-    n_world, m_world, tied_world = comps.get(WORLD, (1, 0, False))
-    if m_world > n_world - 1 or tied_world:
+    if _world_has_cycles(net, placed):
         linear = _linearised_part(net, placed)
         out.update(_by_linearisation(net, placed, linear, scale))
     # trees from the world, in placement order (parents first); a random point of a

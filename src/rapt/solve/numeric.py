@@ -302,10 +302,10 @@ class Group:
 
 
 def _groups(model: Model, net: Network, red: Reduction, solution: Solution, unsettled: set[int],
-            component_of: dict[int, int], terms: list[Term], L: float
+            terms: list[Term], L: float
             ) -> tuple[list[Group], dict[Key, np.ndarray], list[Term]]:
     root_of = {key: red.root(n) for key, n in net.node_of.items()}
-    unknown = {r for r, _ in root_of.values() if r != WORLD and component_of.get(r) in unsettled}
+    unknown = {r for r, _ in root_of.values() if r != WORLD and r in unsettled}
     # a settled body that can still move and shares a statement with an unknown one moves with
     # it: it joins the unknowns (keeping its symbolic pose as the start), and so on outward
     members: dict[int, list[Key]] = {}
@@ -609,7 +609,7 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
 
     L = max(1.0, model_scale(model))
     terms = statement_terms(model)
-    groups, fixed, fixed_terms = _groups(model, net, red, solution, residue.nodes, residue.component_of, terms, L)
+    groups, fixed, fixed_terms = _groups(model, net, red, solution, residue.nodes, terms, L)
     rng = np.random.default_rng(12345)
     starts = int(getattr(options, "starts", 8) or 8)
     results: list[list[Branch]] = []

@@ -34,7 +34,6 @@ class Residue:
     nodes: set[int]                 # surviving nodes to solve numerically
     statements: list[Violation]     # statements not satisfied by the symbolic placement
     non_coset: list[int]            # indices of relations that are no coset
-    component_of: dict[int, int]    # node -> itself (the numeric back end's view of `nodes`)
 
 
 def _residue(net: Network, red: Reduction, placed: Placed, free: dict[int, Freedom],
@@ -74,8 +73,7 @@ def solve_symbolic(
     poses = {key: instance_pose(placed, red, n) for key, n in net.node_of.items()}
     bad = batched_violations(model, poses, scale)
     numeric_nodes = _residue(net, red, placed, free, bad) if bad or net.non_coset else set()
-    residue = Residue(numeric_nodes, bad, [nc.relation for nc in net.non_coset],
-                      {n: n for n in placed.pose})
+    residue = Residue(numeric_nodes, bad, [nc.relation for nc in net.non_coset])
 
     situations = []
     for sit in model.situations:
