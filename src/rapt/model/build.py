@@ -29,6 +29,9 @@ _DIRECTION_NAME = {
     FeatureKind.EDGE: "direction",
 }
 _RADIUS_TOL = 1e-9
+_FRAMES_KEPT = 1 << 16
+_IDENTITY = np.eye(4)
+_IDENTITY.flags.writeable = False
 
 
 class _Builder:
@@ -38,6 +41,9 @@ class _Builder:
         self.geometry: dict[str, A.GeometryDef] = {}
         self.top_names: dict[str, tuple[str, Span]] = {}   # name -> (what, span)
         self.model = Model()
+        # (point, direction, refdir) -> the read-only frame, shared by features of equal
+        # geometry (an assembly repeats its parts); cleared when it grows past _FRAMES_KEPT.
+        self.frames: dict[tuple[object, ...], np.ndarray] = {}
 
     # --- declarations --------------------------------------------------------
     def declare(self, name: A.Name, what: str) -> bool:
@@ -145,8 +151,19 @@ class _Builder:
             radius = f.radius.value
             if not radius > 0:
                 self.diags.error(Code.BAD_RADIUS, f.radius.span, value=A.format_number(radius))
-        T = frames.feature2body(point, direction, refdir) if ok and point is not None else np.eye(4)
+        T = self.frame(point, direction, refdir) if ok and point is not None else _IDENTITY
         return Feature(f.name.text, f.kind, body, T, radius, f.name.span)
+
+    def frame(self, point: frames.Vec3, direction: frames.Vec3 | None, refdir: frames.Vec3 | None) -> np.ndarray:
+        key = (point, direction, refdir)
+        T = self.frames.get(key)
+        if T is None:
+            if len(self.frames) >= _FRAMES_KEPT:
+                self.frames.clear()
+            T = frames.feature2body(point, direction, refdir)
+            T.flags.writeable = False
+            self.frames[key] = T
+        return T
 
     # --- references -------------------------------------------------------------
     def body_ref(self, name: A.Name) -> Body | None:

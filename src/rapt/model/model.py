@@ -2,6 +2,10 @@
 
 Built from the AST by `rapt.model.build`; consumed by the network builder.
 Poses are 4x4 numpy arrays (column-vector convention, `feature2body`).
+
+The classes are values, never changed once built; they are not `frozen=True` because
+that makes construction several times dearer (see rapt.syntax.ast). Features with
+equal geometry share one read-only `feature2body` array.
 """
 from __future__ import annotations
 
@@ -13,7 +17,7 @@ from rapt.diagnostics import Span
 from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@dataclass(eq=False, slots=True)
 class Feature:
     name: str
     kind: FeatureKind
@@ -23,20 +27,20 @@ class Feature:
     span: Span
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@dataclass(eq=False, slots=True)
 class Body:
     name: str
     features: dict[str, Feature]  # in declaration order
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class FeatureRef:
     body: str
     feature: str
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class Relation:
     """A relation stated in one situation. For FIX_BODY, `a` and `b` are None."""
 
@@ -56,7 +60,7 @@ class Relation:
         return (self.a.body, self.b.body)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class Action:
     """The action that ends situation `situation` and starts `situation + 1`.
 
@@ -74,7 +78,7 @@ class Action:
     text: str
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class Situation:
     index: int
     name: str

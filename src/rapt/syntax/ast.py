@@ -1,4 +1,9 @@
-"""The abstract syntax tree: frozen dataclasses, every node with its `Span`.
+"""The abstract syntax tree: slotted dataclasses, every node with its `Span`.
+
+Nodes are values: equal when their fields are, hashable, never changed once made.
+They are not `frozen=True` only because a frozen dataclass sets each field through
+`object.__setattr__`, which makes construction four times dearer, and a large
+program makes millions of nodes.
 
 Names are upper case (the language is case-insensitive). Numbers are floats as
 written (mm or degrees). A place that takes a point or a vector holds a `Vec`:
@@ -24,19 +29,19 @@ from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
 NO_SPAN = Span(0, 0, 0, 0)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class Name:
     text: str  # upper case
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class Number:
     value: float
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class Triple:
     x: float
     y: float
@@ -56,7 +61,7 @@ class GeometryKind(Enum):
     VECTOR = "VECTOR"
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class GeometryDef:
     """`NAME = POINT/ x, y, z` or `NAME = VECTOR/ x, y, z` (or another name)."""
 
@@ -67,7 +72,7 @@ class GeometryDef:
     text: str
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class FeatureRef:
     """`FEATURE OF BODY`."""
 
@@ -76,7 +81,7 @@ class FeatureRef:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class FeatureDecl:
     """`NAME = KIND/ point[, direction][, radius][, REFDIR, refdir]` inside a BODY block.
 
@@ -94,7 +99,7 @@ class FeatureDecl:
     text: str
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class BodyDecl:
     """`NAME = BODY/`, its features, `TERBOD`. `span` covers the whole block."""
 
@@ -106,7 +111,7 @@ class BodyDecl:
     text: str             # the header statement
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class RelationStmt:
     """A relation; for FIX_BODY `a` and `b` are None and `body` is set."""
 
@@ -118,7 +123,7 @@ class RelationStmt:
     text: str
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class ActionStmt:
     """An action. For GRASP/RELEASE, `body` is the holder and `other` the part."""
 
@@ -131,7 +136,7 @@ class ActionStmt:
     text: str
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class SituStmt:
     name: Name
     span: Span
@@ -141,7 +146,7 @@ class SituStmt:
 Statement = Union[GeometryDef, BodyDecl, RelationStmt, ActionStmt, SituStmt]
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class Program:
     statements: tuple[Statement, ...]
     fini: Span | None     # the FINI statement, if any
