@@ -73,7 +73,7 @@ def main(argv: Sequence[str] | None = None, *, stdout: TextIO | None = None, std
 def _check(args: argparse.Namespace, source: str, out: TextIO, err: TextIO) -> int:
     from rapt.pipeline import check_source
 
-    checked = check_source(source, args.file)
+    checked = check_source(source, args.file, keep_tree=False)
     if len(checked.diagnostics):
         err.write(render_all(checked.diagnostics) + "\n")
     if checked.diagnostics.has_errors:

@@ -13,13 +13,14 @@ from typing import TYPE_CHECKING
 from rapt.algebra.tolerance import DEFAULT_TOL
 from rapt.diagnostics import Diagnostics
 from rapt.model import Model
-from rapt.model.build import build_model
+from rapt.model.build import ModelBuilder, build_model
 from rapt.network.build import build_network
 from rapt.reduce.conflicts import emit, minimal_sources
 from rapt.reduce.engine import reduce_network
 from rapt.solve.solver import model_scale, report_residue, solve_symbolic, describe_numeric_freedom
 from rapt.syntax import parse
 from rapt.syntax.ast import Program
+from rapt.syntax.parser import StatementReader
 
 if TYPE_CHECKING:
     from rapt.solve.result import Solution
@@ -63,15 +64,21 @@ def _no_cyclic_gc():  # type: ignore[no-untyped-def]
             gc.enable()
 
 
-def check_source(source: str, filename: str = "<input>") -> Checked:
-    """Parse and check a program; never raises on bad input."""
+def check_source(source: str, filename: str = "<input>", keep_tree: bool = True) -> Checked:
+    """Parse and check a program; never raises on bad input.
+
+    With `keep_tree` False the model is built while the parser reads, each statement's
+    nodes dropped once taken (`program` is then None): the same model and diagnostics
+    for much less memory on a large program."""
     with _no_cyclic_gc():
-        return _check_source(source, filename)
+        return _check_source(source, filename, keep_tree)
 
 
-def _check_source(source: str, filename: str) -> Checked:
+def _check_source(source: str, filename: str, keep_tree: bool) -> Checked:
     t0 = time.perf_counter()
     diags = Diagnostics(source=source, filename=filename)
+    if not keep_tree:
+        return _check_streaming(diags, t0)
     program = parse(source, diags)
     t1 = time.perf_counter()
     model = None
@@ -81,6 +88,35 @@ def _check_source(source: str, filename: str) -> Checked:
             model = None
     t2 = time.perf_counter()
     return Checked(diags, program, model, {"parse_s": t1 - t0, "check_s": t2 - t1})
+
+
+def _check_streaming(diags: Diagnostics, t0: float) -> Checked:
+    """Parse and build at once. As in `_check_source`, a program with a syntax error is
+    not checked further: the builder reports into its own collector, merged only when
+    the whole text parsed. check_s is the builder's share of the time."""
+    clock = time.perf_counter
+    model_diags = Diagnostics(source=diags.source, filename=diags.filename)
+    builder = ModelBuilder(model_diags)
+    building = True
+    spent = 0.0
+    for statement in StatementReader(diags.source, diags):
+        if building:
+            if diags.items and diags.has_errors:
+                building = False
+                continue
+            t = clock()
+            builder.take(statement)
+            spent += clock() - t
+    model = None
+    if building and not diags.has_errors:
+        t = clock()
+        model = builder.finish()
+        spent += clock() - t
+        diags.items.extend(model_diags.items)
+        if model_diags.has_errors:
+            model = None
+    total = clock() - t0
+    return Checked(diags, None, model, {"parse_s": total - spent, "check_s": spent})
 
 
 def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None = None) -> "Solution | None":
@@ -117,7 +153,7 @@ def solve_source(source: str, filename: str = "<input>", options: SolveOptions |
 
 def _solve_source(source: str, filename: str, options: SolveOptions | None) -> Solved:
     t0 = time.perf_counter()
-    checked = _check_source(source, filename)
+    checked = _check_source(source, filename, keep_tree=False)
     solution = None
     t1 = time.perf_counter()
     if checked.model is not None:

@@ -1,8 +1,9 @@
 """From the AST to the checked `Model`, reporting every problem it finds.
 
-Declarations (points, vectors, bodies) are collected first, so a name may be
-used before the line that defines it. Then the statements are walked in order:
-relations belong to the current situation, each action ends it.
+A name may be used before the line that defines it. Statements are taken in
+source order (`ModelBuilder`, which can be fed while the parser reads, so the
+tree of a large program never exists whole): relations belong to the current
+situation, each action ends it.
 
 >>> from rapt.diagnostics import Diagnostics
 >>> from rapt.syntax import parse
@@ -12,6 +13,8 @@ relations belong to the current situation, each action ends it.
 (['S0', 'S1'], 'FIX / B', 0)
 """
 from __future__ import annotations
+
+from typing import Iterable
 
 import numpy as np
 
@@ -34,18 +37,66 @@ _IDENTITY = np.eye(4)
 _IDENTITY.flags.writeable = False
 
 
-class _Builder:
-    def __init__(self, program: A.Program, diags: Diagnostics) -> None:
-        self.program = program
+class ModelBuilder:
+    """Builds the model from top-level statements taken one at a time, in source order.
+
+    A body is built as soon as its block is taken, and a relation or action checked as
+    soon as the bodies it names are built, so the parser's nodes need not outlive their
+    statement: a large program is never held as a whole tree and as a model at once.
+    What names something declared further down (the language allows that) waits:
+    a body whose points are not all defined yet until `finish`, and a statement whose
+    bodies are not built yet, with every statement after it (actions are checked in
+    order), until `finish`. The result is the same as taking declarations first.
+    """
+
+    def __init__(self, diags: Diagnostics) -> None:
         self.diags = diags
         self.geometry: dict[str, A.GeometryDef] = {}
         self.top_names: dict[str, tuple[str, Span]] = {}   # name -> (what, span)
+        self.bodies: dict[str, Body] = {}     # built, by name (the first declaration of each)
+        self.body_order: list[str] = []       # body names in declaration order
+        self.waiting_bodies: list[tuple[A.BodyDecl, bool]] = []
+        self.waiting: list[A.Statement] = []  # relations, actions, SITU waiting for a body
+        self.situation = 0
+        self.situ_names: dict[int, tuple[str, Span, Span]] = {}  # index -> (name, SITU span, name span)
+        self.held: dict[tuple[str, str], Span] = {}   # (holder, part) -> GRASP span
         self.model = Model()
         # (point, direction, refdir) -> the read-only frame, shared by features of equal
         # geometry (an assembly repeats its parts); cleared when it grows past _FRAMES_KEPT.
         self.frames: dict[tuple[object, ...], np.ndarray] = {}
 
-    # --- declarations --------------------------------------------------------
+    # --- taking statements -------------------------------------------------------
+    def take(self, s: A.Statement) -> None:
+        if isinstance(s, A.BodyDecl):
+            unique = self.declare(s.name, "body")
+            if unique:
+                self.body_order.append(s.name.text)
+            if self.resolvable(s):
+                self.add_body(s, unique)
+            else:
+                self.waiting_bodies.append((s, unique))
+        elif isinstance(s, A.GeometryDef):
+            if self.declare(s.name, s.kind.value.lower()):
+                self.geometry[s.name.text] = s
+        elif self.waiting or not self.ready(s):
+            self.waiting.append(s)
+        else:
+            self.statement(s)
+
+    def finish(self) -> Model:
+        """The model of every statement taken (errors went to `diags`)."""
+        for g in self.geometry.values():
+            value = self.resolve(g.value, g.kind.value.lower())
+            if g.kind is A.GeometryKind.VECTOR and value is not None and frames.is_zero(value):
+                self.diags.error(Code.ZERO_VECTOR, _span(g.value), what=f"the vector {g.name.text}")
+        for decl, unique in self.waiting_bodies:
+            self.add_body(decl, unique)
+        for s in self.waiting:
+            self.statement(s)
+        self.model.bodies = {name: self.bodies[name] for name in self.body_order}
+        self.name_situations()
+        return self.model
+
     def declare(self, name: A.Name, what: str) -> bool:
         prev = self.top_names.get(name.text)
         if prev is not None:
@@ -56,27 +107,43 @@ class _Builder:
         self.top_names[name.text] = (what, name.span)
         return True
 
-    def collect(self) -> None:
-        # Names first, in source order (so a duplicate is the later one), then
-        # the bodies, whose features may use points defined further down.
-        unique: set[int] = set()   # id() of the first declaration of each body name
-        for s in self.program.statements:
-            if isinstance(s, A.GeometryDef):
-                if self.declare(s.name, s.kind.value.lower()):
-                    self.geometry[s.name.text] = s
-            elif isinstance(s, A.BodyDecl):
-                if self.declare(s.name, "body"):
-                    unique.add(id(s))
-        for s in self.program.statements:
-            if isinstance(s, A.GeometryDef) and self.geometry.get(s.name.text) is s:
-                value = self.resolve(s.value, s.kind.value.lower())
-                if s.kind is A.GeometryKind.VECTOR and value is not None and frames.is_zero(value):
-                    self.diags.error(Code.ZERO_VECTOR, _span(s.value), what=f"the vector {s.name.text}")
-        for s in self.program.statements:
-            if isinstance(s, A.BodyDecl):
-                body = self.body(s)  # a duplicate's features are still checked
-                if id(s) in unique:
-                    self.model.bodies[s.name.text] = body
+    def add_body(self, decl: A.BodyDecl, unique: bool) -> None:
+        body = self.body(decl)  # a duplicate's features are still checked
+        if unique:
+            self.bodies[decl.name.text] = body
+
+    def resolvable(self, decl: A.BodyDecl) -> bool:
+        """True if every point and vector of the block is known now."""
+        for f in decl.features:
+            if type(f.point) is not A.Triple and not self.known(f.point):
+                return False
+            if f.direction is not None and type(f.direction) is not A.Triple and not self.known(f.direction):
+                return False
+            if f.refdir is not None and type(f.refdir) is not A.Triple and not self.known(f.refdir):
+                return False
+        return True
+
+    def known(self, v: A.Vec) -> bool:
+        seen: set[str] = set()
+        while isinstance(v, A.Name):
+            d = self.geometry.get(v.text)
+            if d is None or v.text in seen:
+                return False
+            seen.add(v.text)
+            v = d.value
+        return True
+
+    def ready(self, s: A.Statement) -> bool:
+        """True if every body `s` names is built."""
+        built = self.bodies
+        if isinstance(s, A.RelationStmt):
+            if s.body is not None:
+                return s.body.text in built
+            return s.a is not None and s.b is not None and s.a.body.text in built and s.b.body.text in built
+        if isinstance(s, A.ActionStmt):
+            return s.body.text in built and (s.feature is None or s.feature.body.text in built) \
+                and (s.other is None or s.other.text in built)
+        return True
 
     def resolve(self, v: A.Vec, what: str) -> tuple[float, float, float] | None:
         """The three numbers of a point or vector, or None (reported)."""
@@ -167,12 +234,12 @@ class _Builder:
 
     # --- references -------------------------------------------------------------
     def body_ref(self, name: A.Name) -> Body | None:
-        b = self.model.bodies.get(name.text)
+        b = self.bodies.get(name.text)
         if b is None:
             if name.text in self.geometry:
                 hint = f"; {name.text} is a {self.geometry[name.text].kind.value.lower()}, not a body"
             else:
-                hint = did_you_mean(name.text, self.model.bodies)
+                hint = did_you_mean(name.text, self.bodies)
             self.diags.error(Code.UNKNOWN_BODY, name.span, name=name.text, hint=hint)
         return b
 
@@ -187,27 +254,27 @@ class _Builder:
         return f
 
     # --- statements --------------------------------------------------------------
-    def statements(self) -> None:
-        situation = 0
-        names: dict[int, tuple[str, Span, Span]] = {}   # index -> (name, SITU span, name span)
-        held: dict[tuple[str, str], Span] = {}   # (holder, part) -> GRASP span
-        for s in self.program.statements:
-            if isinstance(s, A.RelationStmt):
-                r = self.relation(s, situation)
-                if r is not None:
-                    self.model.relations.append(r)
-            elif isinstance(s, A.ActionStmt):
-                a = self.action(s, situation, held)
-                if a is not None:
-                    self.model.actions.append(a)
-                else:  # keep actions[i].situation == i for later stages
-                    self.model.actions.append(Action(s.kind, situation, s.body.text, None, None, None,
-                                                     s.span, s.text))
-                situation += 1
-            elif isinstance(s, A.SituStmt):
-                self.situ(s, situation, names)
+    def statement(self, s: A.Statement) -> None:
+        """A relation, action or SITU, in source order, all its bodies known or never to be."""
+        if isinstance(s, A.RelationStmt):
+            r = self.relation(s, self.situation)
+            if r is not None:
+                self.model.relations.append(r)
+        elif isinstance(s, A.ActionStmt):
+            a = self.action(s, self.situation, self.held)
+            if a is not None:
+                self.model.actions.append(a)
+            else:  # keep actions[i].situation == i for later stages
+                self.model.actions.append(Action(s.kind, self.situation, s.body.text, None, None, None,
+                                                 s.span, s.text))
+            self.situation += 1
+        elif isinstance(s, A.SituStmt):
+            self.situ(s, self.situation, self.situ_names)
+
+    def name_situations(self) -> None:
+        names = self.situ_names
         explicit = {n: i for i, (n, _, _) in names.items()}
-        for i in range(situation + 1):
+        for i in range(self.situation + 1):
             if i in names:
                 name, span, _ = names[i]
                 self.model.situations.append(Situation(i, name, span))
@@ -320,12 +387,13 @@ def _span(v: A.Vec) -> Span:
     return v.span
 
 
-def build_model(program: A.Program, diags: Diagnostics) -> Model | None:
+def build_model(program: A.Program | Iterable[A.Statement], diags: Diagnostics) -> Model | None:
     """The checked model, or None when `diags` got an error."""
-    b = _Builder(program, diags)
+    b = ModelBuilder(diags)
     errors_before = len(diags.errors)
-    b.collect()
-    b.statements()
+    for s in program.statements if isinstance(program, A.Program) else program:
+        b.take(s)
+    model = b.finish()
     if len(diags.errors) > errors_before:
         return None
-    return b.model
+    return model

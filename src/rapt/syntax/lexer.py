@@ -107,12 +107,12 @@ def statements(source: str, diags: Diagnostics,
     or after it) is first offered to ``fast(content, line)`` (content: the line without
     its comment); what that returns, unless None, is yielded instead of the Statement.
     """
-    lines = source.splitlines()
     tokens: list[Token] = []
     pieces: list[str] = []
     bad = False
     last_line, last_col = 1, 1
-    for number, raw in enumerate(lines, start=1):
+    number, continued, stripped = 0, False, ""
+    for number, raw in enumerate(lines(source), start=1):
         cut = raw.find("$$")
         content = raw if cut < 0 else raw[:cut]
         stripped = content.rstrip()
@@ -131,13 +131,31 @@ def statements(source: str, diags: Diagnostics,
             pieces.append(content.strip())
         last_line, last_col = number, len(content.rstrip()) + 1
         if continued:
-            if number == len(lines):
-                diags.error(Code.DANGLING_CONTINUATION, Span.at(number, len(stripped)))
-            else:
-                continue
+            continue
         if tokens or bad:
             yield _finish(tokens, pieces, bad, last_line, last_col)
         tokens, pieces, bad = [], [], False
+    if continued:  # the last line ends in '$'
+        diags.error(Code.DANGLING_CONTINUATION, Span.at(number, len(stripped)))
+        if tokens or bad:
+            yield _finish(tokens, pieces, bad, last_line, last_col)
+
+
+def lines(source: str, chunk: int = 1 << 16) -> Iterator[str]:
+    """The lines of `source` as `str.splitlines` gives them, a chunk at a time.
+
+    Chunks are cut just after a '\\n', where splitlines cuts too (a "\\r\\n" stays whole),
+    so the result is the same; a large program is never held a second time as a list.
+
+    >>> list(lines("a\\r\\nb\\rc\\n\\nd", chunk=1)) == "a\\r\\nb\\rc\\n\\nd".splitlines()
+    True
+    """
+    start, n = 0, len(source)
+    while start < n:
+        cut = source.find("\n", start + chunk)
+        end = n if cut < 0 else cut + 1
+        yield from source[start:end].splitlines()
+        start = end
 
 
 def _finish(tokens: list[Token], pieces: list[str], bad: bool, line: int, col: int) -> Statement:

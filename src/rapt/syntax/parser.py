@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import re
+from typing import Iterator
 
 from rapt.diagnostics import Code, Diagnostics, Span
 from rapt.diagnostics.suggest import did_you_mean
@@ -369,6 +370,8 @@ _RELATION_RE = re.compile(_W + "(AGAINST|FITS|COPLANAR|COAXIAL|PARLEL|FIX)" + _W
 _FIX_BODY_RE = re.compile(_W + "(FIX)" + _W + "/" + _W + _ID + _W + r"\Z", _FLAGS)
 
 _FEATURE, _BODY, _RELATION, _TERBOD = range(4)
+# The most distinct feature and TERBOD lines one parse remembers (see _FastLines).
+_SHAPES_KEPT = 4096
 
 
 class _Parsed:
@@ -385,96 +388,165 @@ class _Parsed:
         self.word = word    # the head word of a relation
 
 
-def _fast_line(content: str, line: int) -> _Parsed | None:
-    """The parsed statement of one whole line, or None to take the general path."""
+class _FeatureLine:
+    """A feature line's content parsed once: its node is made for any line number.
+
+    Columns are 1-based, end exclusive: `cols` holds (start, end) of the name, the
+    point, the direction and the radius (None where absent) and of the statement."""
+
+    __slots__ = ("kind", "name", "values", "cols", "text")
+
+    def __init__(self, kind: FeatureKind, name: str, values: list[float],
+                 cols: tuple[tuple[int, int] | None, ...], text: str) -> None:
+        self.kind = kind
+        self.name = name
+        self.values = values
+        self.cols = cols
+        self.text = text
+
+    def parsed(self, line: int) -> _Parsed:
+        v = self.values
+        (n0, n1), (p0, p1), d, r, (s0, s1) = self.cols
+        span = Span(line, s0, line, s1)
+        direction = radius = None
+        if d is not None:
+            direction = A.Triple(v[3], v[4], v[5], Span(line, d[0], line, d[1]))
+            if r is not None:
+                radius = A.Number(v[6], Span(line, r[0], line, r[1]))
+        node = A.FeatureDecl(A.Name(self.name, Span(line, n0, line, n1)), self.kind,
+                             A.Triple(v[0], v[1], v[2], Span(line, p0, line, p1)),
+                             direction, radius, None, span, self.text)
+        return _Parsed(_FEATURE, node, span, span, self.text, "")
+
+
+class _TerbodLine:
+    __slots__ = ("cols", "text")
+
+    def __init__(self, cols: tuple[int, int], text: str) -> None:
+        self.cols = cols
+        self.text = text
+
+    def parsed(self, line: int) -> _Parsed:
+        span = Span(line, self.cols[0], line, self.cols[1])
+        return _Parsed(_TERBOD, None, span, span, self.text, "")
+
+
+def _feature_line(content: str) -> _FeatureLine | None:
     m = _FEATURE_HEAD_RE.match(content)
     kind = None if m is None else FEATURE_WORDS.get(m.group(2).upper())
-    if kind is not None:
-        m = _FEATURE_RE[kind].match(content)
-        if m is None:
-            return None
-        name = m.group(1).upper()
-        if name in RESERVED:
-            return None
-        n = _FEATURE_NUMBERS[kind]
-        values = [float(x) for x in m.groups()[2:]]
-        for v in values:
-            if not math.isfinite(v):
+    if kind is None:
+        return None
+    m = _FEATURE_RE[kind].match(content)
+    if m is None:
+        return None
+    name = m.group(1).upper()
+    if name in RESERVED:
+        return None
+    values = [float(x) for x in m.groups()[2:]]
+    if not math.isfinite(sum(values)):  # a number overflowed: the general path reports it
+        return None
+    regs = m.regs
+    n = _FEATURE_NUMBERS[kind]
+    d = r = None
+    if n > 3:
+        d = (regs[6][0] + 1, regs[8][1] + 1)
+        if n == 7:
+            r = (regs[9][0] + 1, regs[9][1] + 1)
+    cols = ((regs[1][0] + 1, regs[1][1] + 1), (regs[3][0] + 1, regs[5][1] + 1), d, r,
+            (regs[1][0] + 1, regs[n + 2][1] + 1))
+    return _FeatureLine(kind, name, values, cols, content.strip())
+
+
+class _FastLines:
+    """The fast path of one parse: ``fast(content, line)`` is the parsed statement of one
+    whole line, or None to take the general path.
+
+    A program repeats its parts, so the same feature line (and TERBOD) comes back with
+    only a new line number: such lines are parsed once, by their exact text, and their
+    nodes made again for each line (see _FeatureLine). At most _SHAPES_KEPT are kept."""
+
+    __slots__ = ("shapes",)
+
+    def __init__(self) -> None:
+        self.shapes: dict[str, _FeatureLine | _TerbodLine] = {}
+
+    def __call__(self, content: str, line: int) -> _Parsed | None:
+        shape = self.shapes.get(content)
+        if shape is not None:
+            return shape.parsed(line)
+        m = _RELATION_RE.match(content)
+        if m is not None:
+            return _relation(m, content, line)
+        shape = _feature_line(content)
+        if shape is None:
+            m = _TERBOD_RE.match(content)
+            if m is not None:
+                s1, e1 = m.span(1)
+                shape = _TerbodLine((s1 + 1, e1 + 1), content.strip())
+        if shape is not None:
+            if len(self.shapes) >= _SHAPES_KEPT:
+                self.shapes.clear()
+            self.shapes[content] = shape
+            return shape.parsed(line)
+        m = _BODY_RE.match(content)
+        if m is not None:
+            name = m.group(1).upper()
+            if name in RESERVED:
                 return None
-        pos = m.span
-        s1, e1 = pos(1)
-        span = Span(line, s1 + 1, line, pos(n + 2)[1] + 1)
-        text = content.strip()
-        point = A.Triple(values[0], values[1], values[2], Span(line, pos(3)[0] + 1, line, pos(5)[1] + 1))
-        direction = radius = None
-        if n > 3:
-            direction = A.Triple(values[3], values[4], values[5],
-                                 Span(line, pos(6)[0] + 1, line, pos(8)[1] + 1))
-            if n == 7:
-                s9, e9 = pos(9)
-                radius = A.Number(values[6], Span(line, s9 + 1, line, e9 + 1))
-        node = A.FeatureDecl(A.Name(name, Span(line, s1 + 1, line, e1 + 1)), kind, point,
-                             direction, radius, None, span, text)
-        return _Parsed(_FEATURE, node, span, span, text, "")
-    m = _RELATION_RE.match(content)
-    if m is not None:
-        g = m.group
-        f1, b1, f2, b2 = g(2).upper(), g(4).upper(), g(5).upper(), g(7).upper()
-        if f1 in RESERVED or b1 in RESERVED or f2 in RESERVED or b2 in RESERVED:
-            return None
-        pos = m.span
-        hs, he = pos(1)
-        head = Span(line, hs + 1, line, he + 1)
-        s2, e4, s5, e7 = pos(2)[0] + 1, pos(4)[1] + 1, pos(5)[0] + 1, pos(7)[1] + 1
-        a = A.FeatureRef(A.Name(f1, Span(line, s2, line, pos(2)[1] + 1)),
-                         A.Name(b1, Span(line, pos(4)[0] + 1, line, e4)), Span(line, s2, line, e4))
-        b = A.FeatureRef(A.Name(f2, Span(line, s5, line, pos(5)[1] + 1)),
-                         A.Name(b2, Span(line, pos(7)[0] + 1, line, e7)), Span(line, s5, line, e7))
-        span = Span(line, hs + 1, line, e7)
-        text = content.strip()
-        word = g(1).upper()
-        node = A.RelationStmt(RELATION_HEADS[word], a, b, None, span, text)
-        return _Parsed(_RELATION, node, span, head, text, word)
-    m = _BODY_RE.match(content)
-    if m is not None:
-        name = m.group(1).upper()
-        if name in RESERVED:
-            return None
-        s1, e1 = m.span(1)
-        span = Span(line, s1 + 1, line, m.end(m.lastindex) + 1)  # type: ignore[arg-type]
-        return _Parsed(_BODY, A.Name(name, Span(line, s1 + 1, line, e1 + 1)), span, span,
-                       content.strip(), "")
-    m = _TERBOD_RE.match(content)
-    if m is not None:
-        s1, e1 = m.span(1)
-        span = Span(line, s1 + 1, line, e1 + 1)
-        return _Parsed(_TERBOD, None, span, span, content.strip(), "")
-    m = _FIX_BODY_RE.match(content)
-    if m is not None:
-        name = m.group(2).upper()
-        if name in RESERVED:
-            return None
-        hs, he = m.span(1)
-        s2, e2 = m.span(2)
-        span = Span(line, hs + 1, line, e2 + 1)
-        text = content.strip()
-        node = A.RelationStmt(RelationKind.FIX_BODY, None, None, A.Name(name, Span(line, s2 + 1, line, e2 + 1)),
-                              span, text)
-        return _Parsed(_RELATION, node, span, Span(line, hs + 1, line, he + 1), text, "FIX")
-    return None
+            s1, e1 = m.span(1)
+            span = Span(line, s1 + 1, line, m.end(m.lastindex) + 1)  # type: ignore[arg-type]
+            return _Parsed(_BODY, A.Name(name, Span(line, s1 + 1, line, e1 + 1)), span, span,
+                           content.strip(), "")
+        m = _FIX_BODY_RE.match(content)
+        if m is not None:
+            name = m.group(2).upper()
+            if name in RESERVED:
+                return None
+            hs, he = m.span(1)
+            s2, e2 = m.span(2)
+            span = Span(line, hs + 1, line, e2 + 1)
+            text = content.strip()
+            node = A.RelationStmt(RelationKind.FIX_BODY, None, None,
+                                  A.Name(name, Span(line, s2 + 1, line, e2 + 1)), span, text)
+            return _Parsed(_RELATION, node, span, Span(line, hs + 1, line, he + 1), text, "FIX")
+        return None
+
+
+def _relation(m: re.Match[str], content: str, line: int) -> _Parsed | None:
+    """`KIND / F OF B, F OF B`, matched by _RELATION_RE."""
+    g = m.group
+    f1, b1, f2, b2 = g(2).upper(), g(4).upper(), g(5).upper(), g(7).upper()
+    if f1 in RESERVED or b1 in RESERVED or f2 in RESERVED or b2 in RESERVED:
+        return None
+    (_, _), (hs, he), (s2, e2), _, (s4, e4), (s5, e5), _, (s7, e7) = m.regs
+    a = A.FeatureRef(A.Name(f1, Span(line, s2 + 1, line, e2 + 1)),
+                     A.Name(b1, Span(line, s4 + 1, line, e4 + 1)), Span(line, s2 + 1, line, e4 + 1))
+    b = A.FeatureRef(A.Name(f2, Span(line, s5 + 1, line, e5 + 1)),
+                     A.Name(b2, Span(line, s7 + 1, line, e7 + 1)), Span(line, s5 + 1, line, e7 + 1))
+    span = Span(line, hs + 1, line, e7 + 1)
+    text = content.strip()
+    word = g(1).upper()
+    node = A.RelationStmt(RELATION_HEADS[word], a, b, None, span, text)
+    return _Parsed(_RELATION, node, span, Span(line, hs + 1, line, he + 1), text, word)
+
+
+def _fast_line(content: str, line: int) -> _Parsed | None:
+    """The fast path on one line, without a cache (for tests)."""
+    return _FastLines()(content, line)
 
 # Off for tests that compare the two paths.
 FAST_PATH = True
 
 
 def _open_body(name: A.Name, header: Span, text: str, body: _OpenBody | None,
-               out: list[A.Statement], diags: Diagnostics) -> _OpenBody:
+               diags: Diagnostics) -> tuple[A.BodyDecl | None, _OpenBody]:
     """`NAME = BODY/`: close the open block, if any (reported unless already), open one."""
+    closed = None
     if body is not None:
         if not body.interrupted:
             diags.error(Code.NESTED_BODY, name.span, body=name.text, outer=body.name.text)
-        out.append(body.close(None))
-    return _OpenBody(name, header, text)
+        closed = body.close(None)
+    return closed, _OpenBody(name, header, text)
 
 
 def parse(source: str, diags: Diagnostics) -> A.Program:
@@ -485,97 +557,118 @@ def parse(source: str, diags: Diagnostics) -> A.Program:
     >>> [type(s).__name__ for s in p.statements]
     ['BodyDecl', 'RelationStmt']
     """
-    out: list[A.Statement] = []
-    body: _OpenBody | None = None
-    fini: Span | None = None
-    last = Span(1, 1, 1, 1)
+    reader = StatementReader(source, diags)
+    statements = tuple(reader)
+    return A.Program(statements, reader.fini, reader.span)
 
-    for stmt in statements(source, diags, _fast_line if FAST_PATH else None):
-        last = stmt.span
-        if type(stmt) is _Parsed:
-            what = stmt.what
-            if what == _FEATURE:
-                node = stmt.node
-                assert isinstance(node, A.FeatureDecl)
-                if body is None:
-                    diags.error(Code.FEATURE_OUTSIDE_BODY, node.name.span, feature=node.name.text)
-                else:
-                    body.features.append(node)
-            elif what == _RELATION:
-                assert isinstance(stmt.node, A.RelationStmt)
-                if body is not None and not body.interrupted:
-                    diags.error(Code.STATEMENT_IN_BODY, stmt.head, statement=stmt.word)
-                    body.interrupted = True
-                out.append(stmt.node)
-            elif what == _BODY:
-                assert isinstance(stmt.node, A.Name)
-                body = _open_body(stmt.node, stmt.span, stmt.text, body, out, diags)
-            else:  # TERBOD
-                if body is None:
-                    diags.error(Code.STRAY_TERBOD, stmt.head)
-                else:
-                    out.append(body.close(stmt.span))
-                    body = None
-            continue
-        assert isinstance(stmt, Statement)
-        if stmt.bad:
-            continue
-        p = _StatementParser(stmt, diags)
-        first, second = p.peek(0), p.peek(1)
-        try:
-            if first.kind is Tok.NAME and second.kind is Tok.EQUALS:
-                node = p.definition()
-                if isinstance(node, A.Name):
-                    body = _open_body(node, stmt.span, stmt.text, body, out, diags)
-                elif isinstance(node, A.FeatureDecl):
+
+class StatementReader:
+    """The top-level statements of a source text, each parsed when it is asked for.
+
+    Iterate once; a consumer that keeps only what it needs of each statement (the
+    model builder) never holds the whole tree. Afterwards `fini` is the span of the
+    FINI statement (None without one) and `span` that of the program."""
+
+    def __init__(self, source: str, diags: Diagnostics) -> None:
+        self.source = source
+        self.diags = diags
+        self.fini: Span | None = None
+        self.span = Span(1, 1, 1, 1)
+
+    def __iter__(self) -> Iterator[A.Statement]:
+        diags = self.diags
+        body: _OpenBody | None = None
+        self.span = last = Span(1, 1, 1, 1)
+        for stmt in statements(self.source, diags, _FastLines() if FAST_PATH else None):
+            last = stmt.span
+            if type(stmt) is _Parsed:
+                what = stmt.what
+                if what == _FEATURE:
+                    node = stmt.node
+                    assert isinstance(node, A.FeatureDecl)
                     if body is None:
                         diags.error(Code.FEATURE_OUTSIDE_BODY, node.name.span, feature=node.name.text)
                     else:
                         body.features.append(node)
-                else:
-                    out.append(node)
+                elif what == _RELATION:
+                    assert isinstance(stmt.node, A.RelationStmt)
+                    if body is not None and not body.interrupted:
+                        diags.error(Code.STATEMENT_IN_BODY, stmt.head, statement=stmt.word)
+                        body.interrupted = True
+                    yield stmt.node
+                elif what == _BODY:
+                    assert isinstance(stmt.node, A.Name)
+                    closed, body = _open_body(stmt.node, stmt.span, stmt.text, body, diags)
+                    if closed is not None:
+                        yield closed
+                else:  # TERBOD
+                    if body is None:
+                        diags.error(Code.STRAY_TERBOD, stmt.head)
+                    else:
+                        yield body.close(stmt.span)
+                        body = None
                 continue
-            if first.kind is not Tok.NAME:
-                raise p.fail(first.span, f"a statement starts with a word, not {first.describe()}")
-            head = first.value
-            if head == "FINI":
-                fini = stmt.span
-                break
-            if head == "TERBOD":
-                p.advance()
-                if body is None:
-                    diags.error(Code.STRAY_TERBOD, first.span)
-                    p.end("TERBOD")
+            assert isinstance(stmt, Statement)
+            if stmt.bad:
+                continue
+            p = _StatementParser(stmt, diags)
+            first, second = p.peek(0), p.peek(1)
+            try:
+                if first.kind is Tok.NAME and second.kind is Tok.EQUALS:
+                    node = p.definition()
+                    if isinstance(node, A.Name):
+                        closed, body = _open_body(node, stmt.span, stmt.text, body, diags)
+                        if closed is not None:
+                            yield closed
+                    elif isinstance(node, A.FeatureDecl):
+                        if body is None:
+                            diags.error(Code.FEATURE_OUTSIDE_BODY, node.name.span, feature=node.name.text)
+                        else:
+                            body.features.append(node)
+                    else:
+                        yield node
                     continue
-                p.end("TERBOD")
-                out.append(body.close(stmt.span))
-                body = None
+                if first.kind is not Tok.NAME:
+                    raise p.fail(first.span, f"a statement starts with a word, not {first.describe()}")
+                head = first.value
+                if head == "FINI":
+                    self.fini = stmt.span
+                    break
+                if head == "TERBOD":
+                    p.advance()
+                    if body is None:
+                        diags.error(Code.STRAY_TERBOD, first.span)
+                        p.end("TERBOD")
+                        continue
+                    p.end("TERBOD")
+                    yield body.close(stmt.span)
+                    body = None
+                    continue
+                if head in DEFINITION_WORDS and second.kind in (Tok.SLASH, Tok.END):
+                    raise p.fail(first.span, f"a {head} needs a name: NAME = {head}/ ...")
+                if head in DEFINITION_WORDS + ALL_HEADS or second.kind is not Tok.NAME \
+                        or second.value not in DEFINITION_WORDS:
+                    pass
+                else:
+                    raise p.fail(second.span, f"expected '=' between {first.value} and {second.value}")
+                if head not in ALL_HEADS:
+                    raise p.fail(first.span, "", Code.UNKNOWN_STATEMENT, word=head,
+                                 hint=did_you_mean(head, ALL_HEADS + DEFINITION_WORDS))
+                if body is not None and not body.interrupted:
+                    diags.error(Code.STATEMENT_IN_BODY, first.span, statement=head)
+                    body.interrupted = True
+                p.advance()
+                if head in RELATION_HEADS:
+                    yield p.relation(first)
+                elif head in ACTION_HEADS:
+                    yield p.action(first)
+                else:
+                    yield p.situ(first)
+            except _Abandon:
                 continue
-            if head in DEFINITION_WORDS and second.kind in (Tok.SLASH, Tok.END):
-                raise p.fail(first.span, f"a {head} needs a name: NAME = {head}/ ...")
-            if head in DEFINITION_WORDS + ALL_HEADS or second.kind is not Tok.NAME \
-                    or second.value not in DEFINITION_WORDS:
-                pass
-            else:
-                raise p.fail(second.span, f"expected '=' between {first.value} and {second.value}")
-            if head not in ALL_HEADS:
-                raise p.fail(first.span, "", Code.UNKNOWN_STATEMENT, word=head,
-                             hint=did_you_mean(head, ALL_HEADS + DEFINITION_WORDS))
-            if body is not None and not body.interrupted:
-                diags.error(Code.STATEMENT_IN_BODY, first.span, statement=head)
-                body.interrupted = True
-            p.advance()
-            if head in RELATION_HEADS:
-                out.append(p.relation(first))
-            elif head in ACTION_HEADS:
-                out.append(p.action(first))
-            else:
-                out.append(p.situ(first))
-        except _Abandon:
-            continue
 
-    if body is not None:
-        if not body.interrupted:
-            diags.error(Code.UNCLOSED_BODY, body.name.span, body=body.name.text)
-        out.append(body.close(None))
-    return A.Program(tuple(out), fini, Span(1, 1, last.end_line, last.end_column))
+        if body is not None:
+            if not body.interrupted:
+                diags.error(Code.UNCLOSED_BODY, body.name.span, body=body.name.text)
+            yield body.close(None)
+        self.span = Span(1, 1, last.end_line, last.end_column)
