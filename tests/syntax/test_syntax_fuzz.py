@@ -14,6 +14,8 @@ from rapt.model.build import build_model
 from rapt.pipeline import check_source
 from rapt.syntax import parse, print_program
 
+from tests.syntax.test_syntax_streaming import assert_same_check
+
 ROOT = Path(__file__).resolve().parents[2]
 CORPUS_FILES = sorted(
     list((ROOT / "examples").glob("*.rapt"))
@@ -30,6 +32,7 @@ FRAGMENTS = [",", "/", "=", "$", "$$", "\n", " ", "OF", "PARLEL", "REFDIR", "TER
 
 
 def check_no_crash(source: str) -> None:
+    assert_same_check(source)   # streamed: the same model and diagnostics
     checked = check_source(source, "fuzz.rapt")
     n_lines = max(len(source.splitlines()), 1)
     for d in checked.diagnostics:

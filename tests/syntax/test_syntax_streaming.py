@@ -1,0 +1,99 @@
+"""The streaming front end (the model built while the parser reads, no tree kept) gives
+the same model and the same diagnostics as parsing the whole tree first; the chunked
+line reader splits as str.splitlines does.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rapt.model import Model
+from rapt.pipeline import check_source
+from rapt.syntax.lexer import lines
+
+ROOT = Path(__file__).resolve().parents[2]
+PROGRAMS = sorted(
+    list((ROOT / "examples").glob("*.rapt"))
+    + list((ROOT / "tests" / "data" / "tasks").glob("*.rapt"))
+    + list((ROOT / "tests" / "data" / "diagnostics").glob("*.rapt"))
+    + list((ROOT / "tests" / "data" / "parse").glob("*.rapt"))
+)
+
+
+def model_summary(model: Model | None) -> object:
+    if model is None:
+        return None
+    bodies = [
+        (b.name, b.span, [(f.name, f.kind, f.body, f.radius, f.span, np.asarray(f.feature2body).tolist())
+                          for f in b.features.values()])
+        for b in model.bodies.values()
+    ]
+    return bodies, model.relations, model.actions, model.situations
+
+
+def diagnostics_summary(checked: object) -> list[object]:
+    return [(d.severity, d.code, d.message, d.span, d.notes) for d in checked.diagnostics.sorted()]  # type: ignore[attr-defined]
+
+
+def assert_same_check(source: str) -> None:
+    tree = check_source(source, "p.rapt")
+    stream = check_source(source, "p.rapt", keep_tree=False)
+    assert stream.program is None
+    assert diagnostics_summary(stream) == diagnostics_summary(tree)
+    assert model_summary(stream.model) == model_summary(tree.model)
+    assert set(stream.timing) == {"parse_s", "check_s"} and min(stream.timing.values()) >= 0
+
+
+def test_every_corpus_program_checks_the_same_streamed() -> None:
+    assert len(PROGRAMS) > 40
+    for path in PROGRAMS:
+        assert_same_check(path.read_text(encoding="utf-8", errors="replace"))
+
+
+BODY_A = "A = BODY/\n  TOP = FACE/ 0, 0, 10, 0, 0, 1\n  HOLE = HOLE/ 0, 0, 10, 0, 0, 1, 5\nTERBOD\n"
+BODY_B = "B = BODY/\n  BOT = FACE/ P, N\n  SHAFT = SHAFT/ 0, 0, 0, 0, 0, -1, 5\nTERBOD\n"
+GEOMETRY = "P = POINT/ 0, 0, 0\nN = VECTOR/ 0, 0, -1\n"
+RELATIONS = "FIX / A\nAGAINST / BOT OF B, TOP OF A\nFITS / SHAFT OF B, HOLE OF A\n"
+
+
+def test_forward_references_wait_and_give_the_same_model() -> None:
+    # relations before the bodies, points after the body that uses them, both
+    assert_same_check(RELATIONS + BODY_A + BODY_B + GEOMETRY + "FINI\n")
+    assert_same_check(BODY_A + BODY_B + RELATIONS + GEOMETRY + "FINI\n")
+    assert_same_check(GEOMETRY + BODY_B + "FITS / SHAFT OF B, HOLE OF A\n" + BODY_A
+                      + "MOVE / B\nAGAINST / BOT OF B, TOP OF A\nFIX / A\nFINI\n")
+    checked = check_source(RELATIONS + BODY_A + BODY_B + GEOMETRY, "p.rapt", keep_tree=False)
+    assert not checked.diagnostics.has_errors
+    assert checked.model is not None
+    assert list(checked.model.bodies) == ["A", "B"]
+    assert [r.text for r in checked.model.relations] == RELATIONS.strip().split("\n")
+
+
+def test_a_waiting_statement_keeps_the_order_of_actions() -> None:
+    # the GRASP waits for G (declared last); the RELEASE after it must wait too
+    grip = "G = BODY/\n  PAD = FACE/ 0, 0, 0, 0, 0, -1\nTERBOD\n"
+    source = BODY_A + GEOMETRY + BODY_B + "FIX / A\nGRASP / G, B\nMOVE / G\nRELEASE / G, B\n" + grip
+    assert_same_check(source)
+    checked = check_source(source, "p.rapt", keep_tree=False)
+    assert not checked.diagnostics.has_errors, checked.diagnostics.items
+    assert checked.model is not None
+    assert [(a.kind.name, a.situation) for a in checked.model.actions] == \
+        [("GRASP", 0), ("MOVE", 1), ("RELEASE", 2)]
+
+
+def test_errors_are_the_same_streamed() -> None:
+    assert_same_check(BODY_A + "FITS / SHAFT OF BB, HOLE OF A\n" + BODY_B + GEOMETRY)      # unknown body
+    assert_same_check(BODY_A + BODY_B + "AGAINST / BOT OF B, TOP OF A\n")               # P, N undefined
+    assert_same_check(BODY_A + BODY_A + GEOMETRY + BODY_B + RELATIONS)                  # duplicate body
+    assert_same_check(BODY_A + "FIX / A\nFIX / A,\n" + BODY_B + GEOMETRY + RELATIONS)  # syntax error: no model
+    assert_same_check("N = VECTOR/ 0, 0, 0\n" + BODY_B + "P = POINT/ 1, 2, 3\n")        # zero vector by name
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(alphabet="ab\r\n\x0b\x0c\x1c\x85\u2028 $", max_size=60), st.integers(1, 8))
+def test_lines_split_as_splitlines(text: str, chunk: int) -> None:
+    assert list(lines(text, chunk=chunk)) == text.splitlines()
+    assert list(lines(text)) == text.splitlines()
