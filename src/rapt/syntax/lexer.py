@@ -113,11 +113,16 @@ def statements(source: str, diags: Diagnostics,
     last_line, last_col = 1, 1
     number, continued, stripped = 0, False, ""
     for number, raw in enumerate(lines(source), start=1):
+        if fast is not None and "$" not in raw and not tokens and not pieces and not bad:
+            done = fast(raw, number)  # no comment, no continuation: the common line
+            if done is not None:
+                yield done
+                continue
         cut = raw.find("$$")
         content = raw if cut < 0 else raw[:cut]
         stripped = content.rstrip()
         continued = stripped.endswith("$")
-        if fast is not None and not continued and not tokens and not pieces and not bad:
+        if fast is not None and not continued and not tokens and not pieces and not bad and "$" in raw:
             done = fast(content, number)
             if done is not None:
                 yield done

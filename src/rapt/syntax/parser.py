@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Iterator
+from typing import Iterator, NamedTuple
 
 from rapt.diagnostics import Code, Diagnostics, Span
 from rapt.diagnostics.suggest import did_you_mean
@@ -369,23 +369,27 @@ _RELATION_RE = re.compile(_W + "(AGAINST|FITS|COPLANAR|COAXIAL|PARLEL|FIX)" + _W
                           + _REF + _C + _REF + _W + r"\Z", _FLAGS)
 _FIX_BODY_RE = re.compile(_W + "(FIX)" + _W + "/" + _W + _ID + _W + r"\Z", _FLAGS)
 
-_FEATURE, _BODY, _RELATION, _TERBOD = range(4)
 # The most distinct feature and TERBOD lines one parse remembers (see _FastLines).
 _SHAPES_KEPT = 4096
 
 
-class _Parsed:
-    """A statement the fast path parsed: what it is, its node, span, text, first word."""
+class _BodyHeader(NamedTuple):
+    """`NAME = BODY/`, as the fast path gives it."""
 
-    __slots__ = ("what", "node", "span", "head", "text", "word")
+    name: A.Name
+    span: Span
+    text: str
 
-    def __init__(self, what: int, node: object, span: Span, head: Span, text: str, word: str) -> None:
-        self.what = what
-        self.node = node
-        self.span = span
-        self.head = head    # the span of the first token
-        self.text = text
-        self.word = word    # the head word of a relation
+
+class _Terbod(NamedTuple):
+    span: Span
+
+
+def _head(node: A.RelationStmt) -> tuple[str, Span]:
+    """The head word of a relation and its span (a single-line statement's first token)."""
+    word = "FIX" if node.kind is RelationKind.FIX_BODY else node.kind.value
+    span = node.span
+    return word, Span(span.line, span.column, span.line, span.column + len(word))
 
 
 class _FeatureLine:
@@ -404,7 +408,7 @@ class _FeatureLine:
         self.cols = cols
         self.text = text
 
-    def parsed(self, line: int) -> _Parsed:
+    def parsed(self, line: int) -> A.FeatureDecl:
         v = self.values
         (n0, n1), (p0, p1), d, r, (s0, s1) = self.cols
         span = Span(line, s0, line, s1)
@@ -413,22 +417,19 @@ class _FeatureLine:
             direction = A.Triple(v[3], v[4], v[5], Span(line, d[0], line, d[1]))
             if r is not None:
                 radius = A.Number(v[6], Span(line, r[0], line, r[1]))
-        node = A.FeatureDecl(A.Name(self.name, Span(line, n0, line, n1)), self.kind,
+        return A.FeatureDecl(A.Name(self.name, Span(line, n0, line, n1)), self.kind,
                              A.Triple(v[0], v[1], v[2], Span(line, p0, line, p1)),
                              direction, radius, None, span, self.text)
-        return _Parsed(_FEATURE, node, span, span, self.text, "")
 
 
 class _TerbodLine:
-    __slots__ = ("cols", "text")
+    __slots__ = ("cols",)
 
-    def __init__(self, cols: tuple[int, int], text: str) -> None:
+    def __init__(self, cols: tuple[int, int]) -> None:
         self.cols = cols
-        self.text = text
 
-    def parsed(self, line: int) -> _Parsed:
-        span = Span(line, self.cols[0], line, self.cols[1])
-        return _Parsed(_TERBOD, None, span, span, self.text, "")
+    def parsed(self, line: int) -> _Terbod:
+        return _Terbod(Span(line, self.cols[0], line, self.cols[1]))
 
 
 def _feature_line(content: str) -> _FeatureLine | None:
@@ -470,7 +471,7 @@ class _FastLines:
     def __init__(self) -> None:
         self.shapes: dict[str, _FeatureLine | _TerbodLine] = {}
 
-    def __call__(self, content: str, line: int) -> _Parsed | None:
+    def __call__(self, content: str, line: int) -> A.FeatureDecl | A.RelationStmt | _BodyHeader | _Terbod | None:
         shape = self.shapes.get(content)
         if shape is not None:
             return shape.parsed(line)
@@ -482,7 +483,7 @@ class _FastLines:
             m = _TERBOD_RE.match(content)
             if m is not None:
                 s1, e1 = m.span(1)
-                shape = _TerbodLine((s1 + 1, e1 + 1), content.strip())
+                shape = _TerbodLine((s1 + 1, e1 + 1))
         if shape is not None:
             if len(self.shapes) >= _SHAPES_KEPT:
                 self.shapes.clear()
@@ -495,8 +496,7 @@ class _FastLines:
                 return None
             s1, e1 = m.span(1)
             span = Span(line, s1 + 1, line, m.end(m.lastindex) + 1)  # type: ignore[arg-type]
-            return _Parsed(_BODY, A.Name(name, Span(line, s1 + 1, line, e1 + 1)), span, span,
-                           content.strip(), "")
+            return _BodyHeader(A.Name(name, Span(line, s1 + 1, line, e1 + 1)), span, content.strip())
         m = _FIX_BODY_RE.match(content)
         if m is not None:
             name = m.group(2).upper()
@@ -506,31 +506,28 @@ class _FastLines:
             s2, e2 = m.span(2)
             span = Span(line, hs + 1, line, e2 + 1)
             text = content.strip()
-            node = A.RelationStmt(RelationKind.FIX_BODY, None, None,
+            return A.RelationStmt(RelationKind.FIX_BODY, None, None,
                                   A.Name(name, Span(line, s2 + 1, line, e2 + 1)), span, text)
-            return _Parsed(_RELATION, node, span, Span(line, hs + 1, line, he + 1), text, "FIX")
         return None
 
 
-def _relation(m: re.Match[str], content: str, line: int) -> _Parsed | None:
+def _relation(m: re.Match[str], content: str, line: int) -> A.RelationStmt | None:
     """`KIND / F OF B, F OF B`, matched by _RELATION_RE."""
     g = m.group
     f1, b1, f2, b2 = g(2).upper(), g(4).upper(), g(5).upper(), g(7).upper()
     if f1 in RESERVED or b1 in RESERVED or f2 in RESERVED or b2 in RESERVED:
         return None
-    (_, _), (hs, he), (s2, e2), _, (s4, e4), (s5, e5), _, (s7, e7) = m.regs
+    (_, _), (hs, _), (s2, e2), _, (s4, e4), (s5, e5), _, (s7, e7) = m.regs
     a = A.FeatureRef(A.Name(f1, Span(line, s2 + 1, line, e2 + 1)),
                      A.Name(b1, Span(line, s4 + 1, line, e4 + 1)), Span(line, s2 + 1, line, e4 + 1))
     b = A.FeatureRef(A.Name(f2, Span(line, s5 + 1, line, e5 + 1)),
                      A.Name(b2, Span(line, s7 + 1, line, e7 + 1)), Span(line, s5 + 1, line, e7 + 1))
     span = Span(line, hs + 1, line, e7 + 1)
     text = content.strip()
-    word = g(1).upper()
-    node = A.RelationStmt(RELATION_HEADS[word], a, b, None, span, text)
-    return _Parsed(_RELATION, node, span, Span(line, hs + 1, line, he + 1), text, word)
+    return A.RelationStmt(RELATION_HEADS[g(1).upper()], a, b, None, span, text)
 
 
-def _fast_line(content: str, line: int) -> _Parsed | None:
+def _fast_line(content: str, line: int) -> A.FeatureDecl | A.RelationStmt | _BodyHeader | _Terbod | None:
     """The fast path on one line, without a cache (for tests)."""
     return _FastLines()(content, line)
 
@@ -581,32 +578,34 @@ class StatementReader:
         self.span = last = Span(1, 1, 1, 1)
         for stmt in statements(self.source, diags, _FastLines() if FAST_PATH else None):
             last = stmt.span
-            if type(stmt) is _Parsed:
-                what = stmt.what
-                if what == _FEATURE:
-                    node = stmt.node
-                    assert isinstance(node, A.FeatureDecl)
-                    if body is None:
-                        diags.error(Code.FEATURE_OUTSIDE_BODY, node.name.span, feature=node.name.text)
-                    else:
-                        body.features.append(node)
-                elif what == _RELATION:
-                    assert isinstance(stmt.node, A.RelationStmt)
-                    if body is not None and not body.interrupted:
-                        diags.error(Code.STATEMENT_IN_BODY, stmt.head, statement=stmt.word)
-                        body.interrupted = True
-                    yield stmt.node
-                elif what == _BODY:
-                    assert isinstance(stmt.node, A.Name)
-                    closed, body = _open_body(stmt.node, stmt.span, stmt.text, body, diags)
-                    if closed is not None:
-                        yield closed
-                else:  # TERBOD
-                    if body is None:
-                        diags.error(Code.STRAY_TERBOD, stmt.head)
-                    else:
-                        yield body.close(stmt.span)
-                        body = None
+            kind = type(stmt)
+            if kind is A.FeatureDecl:
+                assert isinstance(stmt, A.FeatureDecl)
+                if body is None:
+                    diags.error(Code.FEATURE_OUTSIDE_BODY, stmt.name.span, feature=stmt.name.text)
+                else:
+                    body.features.append(stmt)
+                continue
+            if kind is A.RelationStmt:
+                assert isinstance(stmt, A.RelationStmt)
+                if body is not None and not body.interrupted:
+                    word, head = _head(stmt)
+                    diags.error(Code.STATEMENT_IN_BODY, head, statement=word)
+                    body.interrupted = True
+                yield stmt
+                continue
+            if kind is _BodyHeader:
+                assert isinstance(stmt, _BodyHeader)
+                closed, body = _open_body(stmt.name, stmt.span, stmt.text, body, diags)
+                if closed is not None:
+                    yield closed
+                continue
+            if kind is _Terbod:
+                if body is None:
+                    diags.error(Code.STRAY_TERBOD, stmt.span)
+                else:
+                    yield body.close(stmt.span)
+                    body = None
                 continue
             assert isinstance(stmt, Statement)
             if stmt.bad:
