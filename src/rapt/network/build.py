@@ -14,24 +14,39 @@ import math
 
 from rapt.algebra import relations as rel
 from rapt.model import ActionKind, FeatureKind, Model, Relation, RelationKind
-from rapt.model.model import Action
+from rapt.model.model import Action, Feature
 from rapt.network.graph import WORLD, Network, NonCoset, StatedLink
-from rapt.network.provenance import Source, statement
+from rapt.network.provenance import Provenance, Source, statement
 
 
 def _source(kind: str, item: Relation | Action) -> Source:
     return Source(kind, item.span.line, item.span.column, item.text)
 
 
-def _relation_coset(model: Model, r: Relation, cache: dict[tuple[object, ...], object]):  # -> Coset | None
-    """The relation's coset; equal geometry gives the very same object (parts repeat in
-    assemblies, and the reducer's intersection cache keys on object identity)."""
-    assert r.a is not None and r.b is not None
-    fa, fb = model.feature(r.a), model.feature(r.b)
-    key = (r.kind, fa.kind, fb.kind, fa.feature2body.tobytes(), fb.feature2body.tobytes())
-    if key not in cache:
-        cache[key] = _relation_coset_of(r, fa.kind, fb.kind, fa.feature2body, fb.feature2body)
-    return cache[key]
+class _CosetCache:
+    """Each relation's coset; equal geometry gives the very same object (parts repeat in
+    assemblies, and the reducer's intersection cache keys on object identity). A first
+    level is keyed by object identity: the model shares one frame array among features of
+    equal geometry, so most relations hit without reading the arrays' bytes. The identity
+    keys stay valid: each entry keeps its arrays alive."""
+
+    __slots__ = ("by_id", "by_value")
+
+    def __init__(self) -> None:
+        self.by_id: dict[tuple[int, ...], tuple[object, object, object]] = {}
+        self.by_value: dict[tuple[object, ...], object] = {}
+
+    def get(self, r: Relation, fa: Feature, fb: Feature):  # -> Coset | None
+        A, B = fa.feature2body, fb.feature2body
+        ka, kb = fa.kind, fb.kind
+        key = (id(r.kind), id(ka), id(kb), id(A), id(B))
+        hit = self.by_id.get(key)
+        if hit is None:
+            vkey = (r.kind, ka, kb, A.tobytes(), B.tobytes())
+            if vkey not in self.by_value:
+                self.by_value[vkey] = _relation_coset_of(r, ka, kb, A, B)
+            hit = self.by_id[key] = (self.by_value[vkey], A, B)
+        return hit[0]
 
 
 def _relation_coset_of(r: Relation, ka: FeatureKind, kb: FeatureKind, A, B):  # type: ignore[no-untyped-def]
@@ -107,21 +122,30 @@ def build_network(model: Model) -> Network:
             net.add_node(b, s)
     node = net.node_of
     stated = net.stated
-    cosets: dict[tuple[object, ...], object] = {}
+    add = stated.append
+    cosets = _CosetCache()
+    get_coset = cosets.get
+    bodies = model.bodies
+    FIX_BODY = RelationKind.FIX_BODY
+    # links that hold at the identity share one coset object (cosets are immutable values)
+    ident = rel.identity_link()
+    ident.rep.setflags(write=False)
 
     for i, r in enumerate(model.relations):
-        src = _source("relation", r)
-        if r.kind is RelationKind.FIX_BODY:
+        sp = r.span
+        prov = Provenance("statement", (), Source("relation", sp.line, sp.column, r.text))
+        if r.kind is FIX_BODY:
             assert r.body is not None
-            stated.append(StatedLink(WORLD, node[(r.body, r.situation)], rel.identity_link(), statement(src)))
+            add(StatedLink(WORLD, node[(r.body, r.situation)], ident, prov))
             continue
-        assert r.a is not None and r.b is not None
-        na, nb = node[(r.a.body, r.situation)], node[(r.b.body, r.situation)]
-        coset = _relation_coset(model, r, cosets)
+        ra, rb = r.a, r.b
+        assert ra is not None and rb is not None
+        na, nb = node[(ra.body, r.situation)], node[(rb.body, r.situation)]
+        coset = get_coset(r, bodies[ra.body].features[ra.feature], bodies[rb.body].features[rb.feature])
         if coset is None:
-            net.non_coset.append(NonCoset(i, na, nb, src))
+            net.non_coset.append(NonCoset(i, na, nb, prov.source))  # type: ignore[arg-type]
         else:
-            stated.append(StatedLink(na, nb, coset, statement(src)))
+            add(StatedLink(na, nb, coset, prov))  # type: ignore[arg-type]
 
     periods = grasp_periods(model)
     for t, (h, p, first, last, g) in enumerate(periods):
@@ -142,5 +166,5 @@ def build_network(model: Model) -> Network:
         prov = statement(stay)
         for b in names:
             if b not in moving:
-                stated.append(StatedLink(node[(b, k)], node[(b, k + 1)], rel.identity_link(), prov))
+                add(StatedLink(node[(b, k)], node[(b, k + 1)], ident, prov))
     return net

@@ -77,7 +77,7 @@ class Link:
         return coset_b2a.transport(li, ri)
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@dataclass(eq=False, slots=True)
 class NonCoset:
     """A relation that is no coset (a face against a shaft, edge or vertex).
 
@@ -90,9 +90,10 @@ class NonCoset:
     source: Source
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@dataclass(eq=False, slots=True)
 class StatedLink:
-    """A link as the program states it; `tie` groups the links of one grasp."""
+    """A link as the program states it; `tie` groups the links of one grasp. A value, never
+    changed once made (not `frozen=True`: one is made per statement, and frozen is dearer)."""
 
     a: int
     b: int

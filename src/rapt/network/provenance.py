@@ -2,13 +2,16 @@
 
 Derived provenance is a small tree of shared nodes (no copying), so a 100000-body
 reduction stays linear; the source statements are collected only when asked.
+
+The classes are values, never changed once made; they are not `frozen=True` because
+that makes construction about three times dearer, and one of each is made per statement.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, unsafe_hash=True)
 class Source:
     """A statement of the program a link comes from."""
 
@@ -18,7 +21,7 @@ class Source:
     text: str
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@dataclass(eq=False, slots=True)
 class Provenance:
     rule: str                               # "statement", "solution", "merge", "chain"
     parents: tuple["Provenance", ...] = ()

@@ -9,9 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from rapt.algebra import transforms as tf
 from rapt.network.graph import EYE, WORLD, Cell, Link
-from rapt.network.provenance import derived
+from rapt.network.provenance import Provenance
 from rapt.reduce.solution import insert, new_link
 from rapt.reduce.state import Absorbed, State
 
@@ -19,23 +18,27 @@ from rapt.reduce.state import Absorbed, State
 def merge(st: State, fix: Link) -> bool:
     """Fold along `fix` if it is still a live FIX link; True when a node was absorbed."""
     net = st.net
-    if st.conflicts or net.link(fix.a, fix.b) is not fix or fix.cell.coset.dim != 0:
+    a, b = fix.a, fix.b
+    if st.conflicts or net.links.get((a, b) if a < b else (b, a)) is not fix or fix.cell.coset.group._dim != 0:
         return False
     b2a = fix.coset.rep
-    a, b = fix.a, fix.b
-    if b == WORLD or (a != WORLD and len(net.adj[a]) < len(net.adj[b])):
-        survivor, gone, gone2survivor = b, a, tf.inverse(b2a)
+    adj = net.adj
+    if b == WORLD or (a != WORLD and len(adj[a]) < len(adj[b])):
+        survivor, gone, gone2survivor = b, a, st.inverse(b2a)
     else:
         survivor, gone, gone2survivor = a, b, b2a
     net.remove(fix)
-    st.absorbed[gone] = Absorbed(survivor, gone2survivor, fix.prov)
+    fix_prov = fix.prov
+    st.absorbed[gone] = Absorbed(survivor, gone2survivor, fix_prov)
     st.counts["merge"] += 1
-    back = tf.inverse(gone2survivor)
-    for c in list(net.adj[gone]):
-        moved = net.link(gone, c)
-        assert moved is not None
+    back: np.ndarray | None = None   # survivor2gone, made when a link needs it
+    links = net.links
+    for c in list(adj[gone]):
+        moved = links[(gone, c) if gone < c else (c, gone)]
         net.remove(moved)
-        prov = derived("merge", moved.prov, fix.prov)
+        prov = Provenance("merge", (moved.prov, fix_prov))
+        if moved.a != gone and back is None:
+            back = st.inverse(gone2survivor)
         if not moved.cell.links:  # a private link: re-express its coset directly
             if moved.a == gone:
                 coset = moved.coset.transport(gone2survivor, EYE)

@@ -51,12 +51,17 @@ def insert(st: State, link: Link) -> None:
     """Put a link into the network, meeting whatever is already on its pair."""
     if st.conflicts:
         return
-    if link.a == link.b:
+    a, b = link.a, link.b
+    if a == b:
         _self_loop(st, link)
         return
-    old = st.net.link(link.a, link.b)
-    if old is None:
-        st.net.put(link)
+    net = st.net
+    key = (a, b) if a < b else (b, a)
+    old = net.links.get(key)
+    if old is None:  # net.put, inlined (one call per stated link)
+        net.links[key] = link
+        net.adj[a].add(b)
+        net.adj[b].add(a)
         st.touch(link)
         return
     _solve_pair(st, old, link)
@@ -94,28 +99,31 @@ def _solve_pair(st: State, old: Link, new: Link) -> None:
         )
         _detach(new)
         return
-    assert res.coset is not None
-    keep, drop, joint = old, new, res.coset
-    if new.cell.tied and not old.cell.tied:
+    joint = res.coset
+    assert joint is not None
+    keep, drop = old, new
+    if len(new.cell.links) > 1 and len(old.cell.links) <= 1:
         # the tied link must stay: its cell is shared with other situations
         st.net.remove(old)
         st.net.put(new)
         keep, drop = new, old
         if new.a != old.a:
             joint = joint.inverse()
-    d = joint.dim
-    if d == keep.dim and d == drop.dim:
+    d = joint.group._dim
+    dk = keep.cell.coset.group._dim
+    dd = drop.cell.coset.group._dim
+    if d == dk and d == dd:
         _warn_redundant(st, new.prov)          # the same set twice: the later one adds nothing
-    elif d == keep.dim:
+    elif d == dk:
         _warn_redundant(st, drop.prov)
-    elif d == drop.dim:
+    elif d == dd:
         _warn_redundant(st, keep.prov)
-    if d < keep.dim:
-        refine(st, keep, joint, derived("solution", keep.prov, drop.prov))
+    if d < dk:
+        refine(st, keep, joint, Provenance("solution", (keep.cell.prov, drop.cell.prov)))
     if drop.cell is keep.cell:
         _detach(drop)   # one grasp seen twice on a pair; the final check tests it as stated
         return
-    if drop.cell.tied:
+    if len(drop.cell.links) > 1:
         _fold_cell(st, keep, drop)
     else:
         _detach(drop)

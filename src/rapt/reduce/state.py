@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rapt.algebra import Coset, Intersection, intersect
+from rapt.algebra import transforms as tf
 from rapt.algebra.tolerance import Tolerance
 from rapt.diagnostics import Diagnostics
 from rapt.network.graph import Link, Network
@@ -46,6 +47,17 @@ class State:
     # intersections of the very same coset objects (repeated parts state identical links);
     # the entries keep their operands alive, so the ids stay valid
     _meets: dict[tuple[int, int], tuple[Coset, Coset, Intersection]] = field(default_factory=dict)
+    # inverses of the very same arrays (a repeated part's FIX link is one shared coset)
+    _inverses: dict[int, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+
+    def inverse(self, T: np.ndarray) -> np.ndarray:
+        """tf.inverse(T), remembered by identity (the entry keeps T alive, so its id stays valid)."""
+        hit = self._inverses.get(id(T))
+        if hit is None:
+            hit = (T, tf.inverse(T))
+            if len(self._inverses) < 4096:
+                self._inverses[id(T)] = hit
+        return hit[1]
 
     def intersect(self, c1: Coset, c2: Coset) -> Intersection:
         key = (id(c1), id(c2))
@@ -75,7 +87,11 @@ class State:
 
     def touch(self, link: Link) -> None:
         """Mark a link changed: cycles through it are searched again; FIX links merge."""
-        for lk in link.cell.links or [link]:
-            self.changed.add(lk)
-            if lk.cell.coset.dim == 0:
+        links = link.cell.links
+        if not links:
+            links = [link]
+        changed = self.changed
+        for lk in links:
+            changed.add(lk)
+            if lk.cell.coset.group._dim == 0:
                 self.merge_queue.append(lk)
