@@ -187,6 +187,11 @@ class ModelBuilder:
 
     def feature(self, body: str, f: A.FeatureDecl) -> Feature:
         """The feature with its frame; on bad geometry, reported, with an identity frame."""
+        p, d = f.point, f.direction
+        if f.refdir is None and type(p) is A.Triple and (d is None or type(d) is A.Triple):
+            T = self.frames.get((p.values, None if d is None else d.values, None))
+            if T is not None:  # the same numbers made a valid frame before
+                return Feature(f.name.text, f.kind, body, T, self.radius(f), f.name.span)
         point = self.resolve(f.point, "point")
         ok = point is not None
         direction = None
@@ -213,13 +218,16 @@ class ModelBuilder:
                                  axis=_DIRECTION_NAME[f.kind])
                 refdir = None
             ok = ok and refdir is not None
-        radius = None
-        if f.radius is not None:
-            radius = f.radius.value
-            if not radius > 0:
-                self.diags.error(Code.BAD_RADIUS, f.radius.span, value=A.format_number(radius))
         T = self.frame(point, direction, refdir) if ok and point is not None else _IDENTITY
-        return Feature(f.name.text, f.kind, body, T, radius, f.name.span)
+        return Feature(f.name.text, f.kind, body, T, self.radius(f), f.name.span)
+
+    def radius(self, f: A.FeatureDecl) -> float | None:
+        if f.radius is None:
+            return None
+        radius = f.radius.value
+        if not radius > 0:
+            self.diags.error(Code.BAD_RADIUS, f.radius.span, value=A.format_number(radius))
+        return radius
 
     def frame(self, point: frames.Vec3, direction: frames.Vec3 | None, refdir: frames.Vec3 | None) -> np.ndarray:
         key = (point, direction, refdir)
