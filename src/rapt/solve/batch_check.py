@@ -25,41 +25,68 @@ def _rot_defect(Ra: np.ndarray, Rb: np.ndarray) -> np.ndarray:
     return np.maximum(np.max(np.abs(skew), axis=1), np.abs(tr))
 
 
-def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
+def _stacked(arrays: list[np.ndarray]) -> np.ndarray:
+    """np.stack of same-shape arrays (np.array builds the same array, several times faster)."""
+    out = np.array(arrays, dtype=float)
+    return out if out.ndim == 3 else np.stack(arrays)
+
+
+def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: np.ndarray) -> np.ndarray:
     rels = model.relations
     n = len(rels)
     size = np.zeros(n)
-    # one pass: per (kind, other feature kind) the indices and the arrays to stack
-    groups: dict[tuple[RelationKind, FeatureKind | None], tuple[list[Any], ...]] = {}
+    # one pass: per (kind, other feature kind) the relation indices, the rows of their
+    # poses in P_all and of their feature frames in F_all (frames of equal geometry are
+    # shared arrays: each distinct one is stacked once); keys by id avoid Enum hashing
+    groups: dict[object, tuple[Any, ...]] = {}
     features = {name: body.features for name, body in model.bodies.items()}
+    frames: list[np.ndarray] = []
+    frame_row: dict[int, int] = {}
+    fix_idx: list[int] = []
+    fix_rows: list[int] = []
+    FIX_BODY, AGAINST, FACE = RK.FIX_BODY, RK.AGAINST, FK.FACE
     for i, r in enumerate(rels):
-        if r.kind is RK.FIX_BODY:
-            g = groups.setdefault((RK.FIX_BODY, None), ([], []))
-            g[0].append(i)
-            g[1].append(poses[(r.body, r.situation)])  # type: ignore[index]
+        kind = r.kind
+        if kind is FIX_BODY:
+            fix_idx.append(i)
+            fix_rows.append(pindex[(r.body, r.situation)])
             continue
-        fa = features[r.a.body][r.a.feature]  # type: ignore[union-attr]
-        fb = features[r.b.body][r.b.feature]  # type: ignore[union-attr]
-        pa, pb = poses[(r.a.body, r.situation)], poses[(r.b.body, r.situation)]  # type: ignore[union-attr]
-        if r.kind is RK.AGAINST and fa.kind is not FK.FACE:
-            fa, fb, pa, pb = fb, fa, pb, pa
-        g = groups.setdefault((r.kind, fb.kind if r.kind is RK.AGAINST else None), ([], [], [], [], [], []))
-        g[0].append(i)
-        g[1].append(pa)
-        g[2].append(pb)
-        g[3].append(fa.feature2body)
-        g[4].append(fb.feature2body)
-        g[5].append(fb.radius or 0.0)
-    for (kind, other), data in groups.items():
-        idx = data[0]
-        if kind is RK.FIX_BODY:
-            P = np.stack(data[1])
-            size[idx] = np.maximum(np.max(np.abs(P[:, :3, 3]), axis=1),
-                                   _rot_defect(np.broadcast_to(np.eye(3), (len(idx), 3, 3)), P[:, :3, :3]))
-            continue
-        _, Pa, Pb, Fa, Fb, rad = data
-        Wa = np.matmul(np.stack(Pa), np.stack(Fa))
-        Wb = np.matmul(np.stack(Pb), np.stack(Fb))
+        ra, rb = r.a, r.b
+        fa = features[ra.body][ra.feature]  # type: ignore[union-attr]
+        fb = features[rb.body][rb.feature]  # type: ignore[union-attr]
+        pa, pb = pindex[(ra.body, r.situation)], pindex[(rb.body, r.situation)]  # type: ignore[union-attr]
+        if kind is AGAINST:
+            if fa.kind is not FACE:
+                fa, fb, pa, pb = fb, fa, pb, pa
+            key: object = (id(kind), id(fb.kind))
+        else:
+            key = id(kind)
+        g = groups.get(key)
+        if g is None:
+            g = groups[key] = (kind, fb.kind if kind is AGAINST else None, [], [], [], [], [], [])
+        A, B = fa.feature2body, fb.feature2body
+        ja = frame_row.get(id(A))
+        if ja is None:
+            ja = frame_row[id(A)] = len(frames)
+            frames.append(A)
+        jb = frame_row.get(id(B))
+        if jb is None:
+            jb = frame_row[id(B)] = len(frames)
+            frames.append(B)
+        g[2].append(i)
+        g[3].append(pa)
+        g[4].append(pb)
+        g[5].append(ja)
+        g[6].append(jb)
+        g[7].append(fb.radius or 0.0)
+    if fix_idx:
+        P = P_all[np.array(fix_rows, dtype=np.intp)]
+        size[fix_idx] = np.maximum(np.max(np.abs(P[:, :3, 3]), axis=1),
+                                   _rot_defect(np.broadcast_to(np.eye(3), (len(fix_idx), 3, 3)), P[:, :3, :3]))
+    F_all = _stacked(frames) if frames else np.zeros((0, 4, 4))
+    for kind, other, idx, Pa, Pb, Fa, Fb, rad in groups.values():
+        Wa = np.matmul(P_all[np.array(Pa, dtype=np.intp)], F_all[np.array(Fa, dtype=np.intp)])
+        Wb = np.matmul(P_all[np.array(Pb, dtype=np.intp)], F_all[np.array(Fb, dtype=np.intp)])
         oa, za, ob, zb = Wa[:, :3, 3], Wa[:, :3, 2], Wb[:, :3, 3], Wb[:, :3, 2]
         d = ob - oa
         dist = np.einsum("ni,ni->n", d, za)
@@ -91,24 +118,29 @@ def batched_violations(model: Model, poses: Poses, scale: float, tol: float = 1e
     """What `check.violations` finds, faster; same limit: `tol` times the scale."""
     lim = tol * max(1.0, scale)
     out: list[Violation] = []
-    sizes = _relation_sizes(model, poses) if model.relations else np.zeros(0)
+    # every instance pose once, as rows of one array; statements index it
+    pindex = {k: i for i, k in enumerate(poses)}
+    P_all = _stacked(list(poses.values())) if poses else np.zeros((0, 4, 4))
+    sizes = _relation_sizes(model, poses, pindex, P_all) if model.relations else np.zeros(0)
     for i in np.nonzero(sizes > lim)[0]:
         r = model.relations[int(i)]
         out.append(Violation(r.span.line, r.text, float(sizes[i]), tuple(sorted(set(r.bodies))),
                              tuple((b, r.situation) for b in r.bodies)))
     # bodies that stay put, batched; actions and grasps one by one
     periods = grasp_periods(model)
-    still0, still1, still_meta = [], [], []
+    still0: list[int] = []
+    still1: list[int] = []
+    still_meta = []
     for act in model.actions:
         k = act.situation
         moving = set() if act.kind in (ActionKind.GRASP, ActionKind.RELEASE) else moved_together(act.body, k, periods)
         for b in model.bodies:
             if b not in moving:
-                still0.append(poses[(b, k)])
-                still1.append(poses[(b, k + 1)])
+                still0.append(pindex[(b, k)])
+                still1.append(pindex[(b, k + 1)])
                 still_meta.append((act, b))
     if still0:
-        P0, P1 = np.stack(still0), np.stack(still1)
+        P0, P1 = P_all[np.array(still0, dtype=np.intp)], P_all[np.array(still1, dtype=np.intp)]
         s = np.maximum(np.max(np.abs(P1[:, :3, 3] - P0[:, :3, 3]), axis=1), _rot_defect(P0[:, :3, :3], P1[:, :3, :3]))
         for j in np.nonzero(s > lim)[0]:
             act, b = still_meta[int(j)]
