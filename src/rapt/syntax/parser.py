@@ -392,6 +392,10 @@ def _head(node: A.RelationStmt) -> tuple[str, Span]:
     return word, Span(span.line, span.column, span.line, span.column + len(word))
 
 
+_Cols = tuple[int, int]
+_Columns = tuple[_Cols, _Cols, "_Cols | None", "_Cols | None", _Cols]
+
+
 class _FeatureLine:
     """A feature line's content parsed once: its node is made for any line number.
 
@@ -400,8 +404,7 @@ class _FeatureLine:
 
     __slots__ = ("kind", "name", "values", "cols", "text")
 
-    def __init__(self, kind: FeatureKind, name: str, values: list[float],
-                 cols: tuple[tuple[int, int] | None, ...], text: str) -> None:
+    def __init__(self, kind: FeatureKind, name: str, values: list[float], cols: _Columns, text: str) -> None:
         self.kind = kind
         self.name = name
         self.values = values
@@ -453,7 +456,7 @@ def _feature_line(content: str) -> _FeatureLine | None:
         d = (regs[6][0] + 1, regs[8][1] + 1)
         if n == 7:
             r = (regs[9][0] + 1, regs[9][1] + 1)
-    cols = ((regs[1][0] + 1, regs[1][1] + 1), (regs[3][0] + 1, regs[5][1] + 1), d, r,
+    cols: _Columns = ((regs[1][0] + 1, regs[1][1] + 1), (regs[3][0] + 1, regs[5][1] + 1), d, r,
             (regs[1][0] + 1, regs[n + 2][1] + 1))
     return _FeatureLine(kind, name, values, cols, content.strip())
 
@@ -576,7 +579,10 @@ class StatementReader:
         diags = self.diags
         body: _OpenBody | None = None
         self.span = last = Span(1, 1, 1, 1)
-        for stmt in statements(self.source, diags, _FastLines() if FAST_PATH else None):
+        fast = _FastLines() if FAST_PATH else None
+        lexed: Iterator[Statement | A.FeatureDecl | A.RelationStmt | _BodyHeader | _Terbod] = \
+            statements(self.source, diags, fast)
+        for stmt in lexed:
             last = stmt.span
             kind = type(stmt)
             if kind is A.FeatureDecl:
@@ -589,8 +595,8 @@ class StatementReader:
             if kind is A.RelationStmt:
                 assert isinstance(stmt, A.RelationStmt)
                 if body is not None and not body.interrupted:
-                    word, head = _head(stmt)
-                    diags.error(Code.STATEMENT_IN_BODY, head, statement=word)
+                    word, head_span = _head(stmt)
+                    diags.error(Code.STATEMENT_IN_BODY, head_span, statement=word)
                     body.interrupted = True
                 yield stmt
                 continue
@@ -601,6 +607,7 @@ class StatementReader:
                     yield closed
                 continue
             if kind is _Terbod:
+                assert isinstance(stmt, _Terbod)
                 if body is None:
                     diags.error(Code.STRAY_TERBOD, stmt.span)
                 else:
