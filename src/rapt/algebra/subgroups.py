@@ -96,16 +96,20 @@ def _fmtv(v: Vec) -> str:
 
 def split(T: np.ndarray) -> tuple[Mat, Vec]:
     """A 4x4 array as (rotation rows, translation) tuples."""
-    a, b, c, _ = T.tolist()
-    return ((a[0], a[1], a[2]), (b[0], b[1], b[2]), (c[0], c[1], c[2])), (a[3], b[3], c[3])
+    a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3, _, _, _, _ = T.ravel().tolist()
+    return ((a0, a1, a2), (b0, b1, b2), (c0, c1, c2)), (a3, b3, c3)
+
+
+_fromiter = np.fromiter
+_FLOAT = np.dtype(float)
 
 
 def join(R: Mat, t: Vec) -> np.ndarray:
     """(rotation rows, translation) as a 4x4 array."""
-    return np.array([[R[0][0], R[0][1], R[0][2], t[0]],
-                     [R[1][0], R[1][1], R[1][2], t[1]],
-                     [R[2][0], R[2][1], R[2][2], t[2]],
-                     [0.0, 0.0, 0.0, 1.0]])
+    (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = R
+    # np.fromiter over a flat tuple is the cheapest way to a fresh 4x4 float array
+    return _fromiter((a0, a1, a2, t[0], b0, b1, b2, t[1], c0, c1, c2, t[2], 0.0, 0.0, 0.0, 1.0),
+                     _FLOAT, 16).reshape(4, 4)
 
 
 def project_onto(L: Subspace, x: Vec) -> Vec:
@@ -123,6 +127,8 @@ def project_onto(L: Subspace, x: Vec) -> Vec:
 _KIND_DATA: dict[SubgroupKind, tuple[int, int, int, bool, bool, bool]] = {
     k: (ROT_DIM[k], L_DIM[k], DIM[k], k in HAS_DIRECTION, k in HAS_POINT, k in HAS_PITCH) for k in K
 }
+# the same, keyed by id: an Enum member's hash is a Python-level call, too dear in the inner loop
+_KIND_DATA_BY_ID: dict[int, tuple[int, int, int, bool, bool, bool]] = {id(k): v for k, v in _KIND_DATA.items()}
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -167,7 +173,7 @@ class Subgroup:
                   pitch if has_pitch else 0.0)
 
     def _set(self, kind: SubgroupKind, u: Vec, c: Vec, pitch: float) -> None:
-        rd, ld, dim, _, _, _ = _KIND_DATA[kind]
+        rd, ld, dim, _, _, _ = _KIND_DATA_BY_ID[id(kind)]
         L = (ld, u if ld == 1 or ld == 2 else V.ZERO)
         # Frozen only blocks __setattr__; filling __dict__ directly is the cheap way in.
         self.__dict__.update(kind=kind, pitch=pitch, _u=u, _c=c, _rd=rd, _ld=ld, _dim=dim, _L=L)
@@ -283,7 +289,7 @@ class Subgroup:
         kind = self.kind
         if kind is K.E or kind is K.D or kind is K.T:  # invariant under conjugation
             return self
-        _, _, _, has_dir, has_point, _ = _KIND_DATA[kind]
+        _, _, _, has_dir, has_point, _ = _KIND_DATA_BY_ID[id(kind)]
         u = V.matvec(R, self._u) if has_dir else V.ZERO
         c = V.add(V.matvec(R, self._c), t) if has_point else V.ZERO
         return Subgroup._fast(kind, u, c, self.pitch)
@@ -293,7 +299,22 @@ class Subgroup:
         kind = self.kind
         if kind is K.E or kind is K.D or kind is K.T:
             return self
-        return self._conjugate(*split(g))
+        # _conjugate(*split(g)), inlined: the same products in the same order
+        r0, r1, r2, t0, r3, r4, r5, t1, r6, r7, r8, t2, _, _, _, _ = g.ravel().tolist()
+        _, _, _, has_dir, has_point, _ = _KIND_DATA_BY_ID[id(kind)]
+        if has_dir:
+            x, y, z = self._u
+            u = (r0 * x + r1 * y + r2 * z, r3 * x + r4 * y + r5 * z, r6 * x + r7 * y + r8 * z)
+        else:
+            u = V.ZERO
+        if has_point:
+            x, y, z = self._c
+            c = (r0 * x + r1 * y + r2 * z + t0, r3 * x + r4 * y + r5 * z + t1, r6 * x + r7 * y + r8 * z + t2)
+        else:
+            c = V.ZERO
+        out = object.__new__(Subgroup)
+        out._set(kind, u, c, self.pitch)
+        return out
 
     # -- comparisons ---------------------------------------------------------------------
     def includes(self, other: Subgroup, tol: Tolerance = DEFAULT_TOL) -> bool:
@@ -308,23 +329,33 @@ class Subgroup:
 
     def describe(self) -> str:
         """Plain English, e.g. 'rotation about the line through (50, 50, 0) along (0, 0, 1)'."""
-        u, c, k = _fmtv(self._u), _fmtv(self._c), self.kind
-        line = f"the line through {c} along {u}"
-        return {
-            K.E: "no motion",
-            K.TU: f"translation along {u}",
-            K.R: f"rotation about {line}",
-            K.H: f"screw motion about {line}, pitch {_fmt(self.pitch)} mm/rad",
-            K.TP: f"translation in the plane normal to {u}",
-            K.C: f"rotation about and translation along {line}",
-            K.T: "any translation",
-            K.G: f"planar motion: translation perpendicular to {u} and rotation about any axis along it",
-            K.S: f"rotation about the point {c}",
-            K.Y: (f"translation perpendicular to {u} and screw motion along it, "
-                  f"pitch {_fmt(self.pitch)} mm/rad"),
-            K.X: f"any translation and rotation about any axis along {u}",
-            K.D: "any motion",
-        }[k]
+        k = self.kind
+        if k is K.E:
+            return "no motion"
+        if k is K.T:
+            return "any translation"
+        if k is K.D:
+            return "any motion"
+        if k is K.S:
+            return f"rotation about the point {_fmtv(self._c)}"
+        u = _fmtv(self._u)
+        if k is K.TU:
+            return f"translation along {u}"
+        if k is K.TP:
+            return f"translation in the plane normal to {u}"
+        if k is K.G:
+            return f"planar motion: translation perpendicular to {u} and rotation about any axis along it"
+        if k is K.Y:
+            return (f"translation perpendicular to {u} and screw motion along it, "
+                    f"pitch {_fmt(self.pitch)} mm/rad")
+        if k is K.X:
+            return f"any translation and rotation about any axis along {u}"
+        line = f"the line through {_fmtv(self._c)} along {u}"
+        if k is K.R:
+            return f"rotation about {line}"
+        if k is K.H:
+            return f"screw motion about {line}, pitch {_fmt(self.pitch)} mm/rad"
+        return f"rotation about and translation along {line}"  # C
 
 
 # -- constructors ---------------------------------------------------------------------------

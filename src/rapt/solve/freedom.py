@@ -115,14 +115,14 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
         if parent in linear or parent in below_linear:
             below_linear.add(node)
         wc = None if node in below_linear else placed.world_coset.get(node)
-        link = net.link(parent, node)
-        assert link is not None
-        local = link.coset_from(parent)
         if wc is not None:
             basis = wc.group.basis()
             span[node] = basis
             out[node] = Freedom(wc.dim, wc.describe(), basis)
             continue
+        link = net.link(parent, node)
+        assert link is not None
+        local = link.coset_from(parent)
         # not one coset: generic rank of the product at a random point
         Sx = sample_of(parent)
         h = local.group.element(rng.uniform(-1.0, 1.0, local.dim))

@@ -17,7 +17,7 @@ import numpy as np
 from rapt.algebra import Coset, compose_cosets, intersect
 from rapt.algebra import relations as rel
 from rapt.algebra.tolerance import Tolerance
-from rapt.network.graph import EYE, WORLD, Network
+from rapt.network.graph import EYE, WORLD, Link, Network
 from rapt.reduce import Reduction
 
 
@@ -67,31 +67,53 @@ def place_nodes(net: Network, red: Reduction, tol: Tolerance) -> Placed:
             if r in placed.pose:
                 return placed.pose[r] if n2r is None else placed.pose[r] @ n2r
             break
-        return np.eye(4)
+        return EYE  # read-only: a root's pose is a copy of it
+
+    # the inverse of a shared coset object (a repeated part's link), made once; the
+    # entries keep their cosets alive, so the ids stay valid
+    inverses: dict[int, tuple[Coset, Coset]] = {}
+
+    def coset_from(link: Link, x: int) -> Coset:
+        """link.coset_from(x)."""
+        if link.left is not None or link.right is not None:
+            return link.coset_from(x)
+        c = link.cell.coset
+        if x == link.a:
+            return c
+        hit = inverses.get(id(c))
+        if hit is None:
+            hit = (c, c.inverse())
+            if len(inverses) < 4096:
+                inverses[id(c)] = hit
+        return hit[1]
+
+    pose = placed.pose
+    links = net.links
+    adj = net.adj
 
     def grow(start: int) -> None:
         nonlocal counter
         heap: list[tuple[int, int, int]] = []
-        for nb in net.adj[start]:
+        for nb in adj[start]:
             counter += 1
             heapq.heappush(heap, (first_sit.get(nb, 0), counter, nb))
         while heap:
             _, _, y = heapq.heappop(heap)
-            if y in placed.pose:
+            if y in pose:
                 continue
             feasible: Coset | None = None
             wc: Coset | None = None
-            for x in net.adj[y]:
-                if x not in placed.pose:
+            for x in adj[y]:
+                if x not in pose:
                     continue
-                link = net.link(x, y)
-                assert link is not None
-                cand = link.coset_from(x).transport(placed.pose[x], EYE)
+                link = links[(x, y) if x < y else (y, x)]
+                local = coset_from(link, x)
+                cand = local.transport(pose[x], EYE)
                 if feasible is None:
                     feasible = cand
                     placed.parent[y] = x
                     wx = placed.world_coset.get(x)
-                    wc = None if wx is None else compose_cosets(wx, link.coset_from(x), tol).coset
+                    wc = None if wx is None else compose_cosets(wx, local, tol).coset
                 else:
                     res = intersect(feasible, cand, tol)
                     if res.coset is None:
@@ -99,18 +121,19 @@ def place_nodes(net: Network, red: Reduction, tol: Tolerance) -> Placed:
                         continue
                     feasible = res.coset
             assert feasible is not None
-            placed.pose[y] = feasible.project(reference(y))
+            pose[y] = feasible.project(reference(y))
             placed.world_coset[y] = wc
             placed.component[y] = placed.component[placed.parent[y]]
-            for nb in net.adj[y]:
-                if nb not in placed.pose:
+            for nb in adj[y]:
+                if nb not in pose:
                     counter += 1
                     heapq.heappush(heap, (first_sit.get(nb, 0), counter, nb))
 
     grow(WORLD)
     for r in roots:
         if r not in placed.pose:
-            placed.pose[r] = reference(r)
+            ref = reference(r)
+            placed.pose[r] = np.eye(4) if ref is EYE else ref
             placed.world_coset[r] = None
             placed.component[r] = r
             grow(r)
