@@ -356,12 +356,10 @@ _FEATURE_NUMBERS = {
     FeatureKind.FACE: 6, FeatureKind.EDGE: 6, FeatureKind.SHAFT: 7, FeatureKind.HOLE: 7,
     FeatureKind.VERTEX: 3,
 }
-_FEATURE_RE = {
-    kind: re.compile(_W + _ID + _W + "=" + _W + "(" + kind.value + ")" + _W + "/" + _W
-                     + _C.join([_NUM] * n) + _W + r"\Z", _FLAGS)
-    for kind, n in _FEATURE_NUMBERS.items()
-}
 _FEATURE_HEAD_RE = re.compile(_W + _ID + _W + "=" + _W + _ID + _W + "/", _FLAGS)
+_FIRST_NUMBER_RE = re.compile(_W + _NUM, _FLAGS)
+_NEXT_NUMBER_RE = re.compile(_C + _NUM, _FLAGS)
+_BLANK_END_RE = re.compile(_W + r"\Z", _FLAGS)
 _BODY_RE = re.compile(_W + _ID + _W + "=" + _W + "(BODY)(?:" + _W + "(/))?" + _W + r"\Z", _FLAGS)
 _TERBOD_RE = re.compile(_W + "(TERBOD)" + _W + r"\Z", _FLAGS)
 _REF = _ID + r"[ \t\f\v\ufeff]+(OF)[ \t\f\v\ufeff]+" + _ID
@@ -436,28 +434,33 @@ class _TerbodLine:
 
 
 def _feature_line(content: str) -> _FeatureLine | None:
+    """`NAME = KIND/ n, n, ...` with exactly the kind's count of inline numbers."""
     m = _FEATURE_HEAD_RE.match(content)
     kind = None if m is None else FEATURE_WORDS.get(m.group(2).upper())
     if kind is None:
         return None
-    m = _FEATURE_RE[kind].match(content)
-    if m is None:
-        return None
     name = m.group(1).upper()
     if name in RESERVED:
         return None
-    values = [float(x) for x in m.groups()[2:]]
+    n = _FEATURE_NUMBERS[kind]
+    values: list[float] = []
+    at: list[tuple[int, int]] = []
+    number = _FIRST_NUMBER_RE.match(content, m.end())
+    while number is not None and len(values) < n:
+        values.append(float(number.group(1)))
+        at.append(number.span(1))
+        number = _NEXT_NUMBER_RE.match(content, number.end())
+    if number is not None or len(values) < n or _BLANK_END_RE.match(content, at[-1][1]) is None:
+        return None
     if not math.isfinite(sum(values)):  # a number overflowed: the general path reports it
         return None
-    regs = m.regs
-    n = _FEATURE_NUMBERS[kind]
     d = r = None
     if n > 3:
-        d = (regs[6][0] + 1, regs[8][1] + 1)
+        d = (at[3][0] + 1, at[5][1] + 1)
         if n == 7:
-            r = (regs[9][0] + 1, regs[9][1] + 1)
-    cols: _Columns = ((regs[1][0] + 1, regs[1][1] + 1), (regs[3][0] + 1, regs[5][1] + 1), d, r,
-            (regs[1][0] + 1, regs[n + 2][1] + 1))
+            r = (at[6][0] + 1, at[6][1] + 1)
+    s1, e1 = m.span(1)
+    cols: _Columns = ((s1 + 1, e1 + 1), (at[0][0] + 1, at[2][1] + 1), d, r, (s1 + 1, at[-1][1] + 1))
     return _FeatureLine(kind, name, values, cols, content.strip())
 
 
