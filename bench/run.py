@@ -74,6 +74,18 @@ class _Spawner:
         return cls.proc
 
 
+def compile_bytecode() -> None:
+    """Write the package's .pyc files, as pip does when it installs a package, so that a
+    `rapt solve` process is timed as a user's would be. An editable install has none
+    until some run writes them, and a PYTHONDONTWRITEBYTECODE environment (this sandbox
+    sets it) never writes them: every process then compiles the sources, ~60 ms."""
+    import compileall
+
+    import rapt
+
+    compileall.compile_dir(list(rapt.__path__)[0], quiet=1)
+
+
 def run_child(cmd: list[str], timeout: float) -> dict:
     """Run cmd (through the spawner); wall time, CPU time, exit code, the child's own peak
     memory (KiB, ru_maxrss from wait4), stdout, stderr."""
@@ -466,6 +478,7 @@ def main(argv=None) -> int:
     os.makedirs(work, exist_ok=True)
 
     _Spawner.get()   # before anything big is held
+    compile_bytecode()
     info = machine()
     print(f"bench: {info['uname']}")
     print(f"bench: cpu {info['cpu']} x {info['cores']}, python {info['python']}, rapt at {info['git']}")
