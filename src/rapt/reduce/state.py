@@ -14,9 +14,10 @@ from rapt.network.graph import Link, Network
 from rapt.network.provenance import Provenance, Source
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class Absorbed:
-    """Node `node` was folded into `into`: P_node = P_into @ node2into."""
+    """Node `node` was folded into `into`: P_node = P_into @ node2into. A value, never
+    changed once made (not `frozen=True`, which makes one per merge dearer)."""
 
     into: int
     node2into: np.ndarray

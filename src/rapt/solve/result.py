@@ -24,6 +24,16 @@ class Placement:
     twists: np.ndarray | None = None  # (dof x 6) world twists (v, w) of the motions left, if known
 
 
+def make_placement(body: str, situation: int, pose: np.ndarray, dof: int, freedom: str, method: Method,
+                   twists: np.ndarray | None = None) -> Placement:
+    """Placement(...), for the per-body loop: a frozen dataclass's generated __init__ costs
+    more than filling its __dict__ directly (the fields are the same)."""
+    p = object.__new__(Placement)
+    p.__dict__.update(body=body, situation=situation, pose=pose, dof=dof, freedom=freedom, method=method,
+                      twists=twists)
+    return p
+
+
 @dataclass(frozen=True)
 class SituationResult:
     index: int

@@ -15,14 +15,23 @@ from rapt.solve.check import Violation
 from rapt.solve.blocks import residue_nodes
 from rapt.solve.freedom import Freedom, compute_freedoms, describe_twists
 from rapt.solve.placement import Placed, instance_pose, place_nodes
-from rapt.solve.result import Method, Placement, SituationResult, Solution
+from rapt.solve.result import Method, Placement, SituationResult, Solution, make_placement
 
 
 def model_scale(model: Model) -> float:
     """The size of the task in mm: the largest feature coordinate or radius, or move (at least 1)."""
-    origins = [f.feature2body[:3, 3] for body in model.bodies.values() for f in body.features.values()]
-    m = float(np.max(np.abs(np.stack(origins)))) if origins else 1.0
-    radii = [f.radius for body in model.bodies.values() for f in body.features.values() if f.radius is not None]
+    # features of equal geometry share one frame array: read each distinct one once
+    frames: dict[int, np.ndarray] = {}
+    rmax = None   # the first largest radius, as max() over all of them would give
+    for body in model.bodies.values():
+        for f in body.features.values():
+            F = f.feature2body
+            frames[id(F)] = F
+            r = f.radius
+            if r is not None and (rmax is None or r > rmax):
+                rmax = r
+    m = float(np.max(np.abs(np.array([F[:3, 3] for F in frames.values()])))) if frames else 1.0
+    radii = [] if rmax is None else [rmax]
     amounts = [abs(a.amount) for a in model.actions if a.amount is not None]
     return max([1.0, m, *radii, *amounts])
 
@@ -76,18 +85,23 @@ def solve_symbolic(
     residue = Residue(numeric_nodes, bad, [nc.relation for nc in net.non_coset])
 
     situations = []
+    fixed = Freedom(0, "none: fully determined", np.zeros((0, 6)))  # shared: a value, never changed
+    root_of = red.state.root
+    node_of = net.node_of
     for sit in model.situations:
         bodies: dict[str, Placement] = {}
+        k = sit.index
         for name in model.bodies:
-            root, _ = red.root(net.node_of[(name, sit.index)])
-            fr: Freedom = free[root] if root != WORLD else Freedom(0, "none: fully determined", np.zeros((0, 6)))
+            key = (name, k)
+            root, _ = root_of(node_of[key])
+            fr: Freedom = free[root] if root != WORLD else fixed
             if root in numeric_nodes:  # the symbolic count is only an upper bound here
-                bodies[name] = Placement(name, sit.index, poses[(name, sit.index)], fr.dof,
-                                         f"not solved: at most {fr.dof} degrees of freedom (see the residue)",
-                                         Method.UNRESOLVED, fr.twists)
+                bodies[name] = make_placement(name, k, poses[key], fr.dof,
+                                              f"not solved: at most {fr.dof} degrees of freedom (see the residue)",
+                                              Method.UNRESOLVED, fr.twists)
             else:
-                bodies[name] = Placement(name, sit.index, poses[(name, sit.index)], fr.dof,
-                                         fr.description, Method.SYMBOLIC, fr.twists)
+                bodies[name] = make_placement(name, k, poses[key], fr.dof, fr.description, Method.SYMBOLIC,
+                                              fr.twists)
         situations.append(SituationResult(sit.index, sit.name, bodies))
     solution = Solution(situations)
     non_coset_lines = {model.relations[i].span.line for i in residue.non_coset}
