@@ -390,6 +390,9 @@ def _head(node: A.RelationStmt) -> tuple[str, Span]:
     return word, Span(span.line, span.column, span.line, span.column + len(word))
 
 
+# Span(...) of a NamedTuple runs a Python-level __new__; tuple.__new__(Span, (...)) makes
+# the same Span in half the time, and the fast path makes five or more per line.
+_span = tuple.__new__
 _Cols = tuple[int, int]
 _Columns = tuple[_Cols, _Cols, "_Cols | None", "_Cols | None", _Cols]
 
@@ -412,14 +415,14 @@ class _FeatureLine:
     def parsed(self, line: int) -> A.FeatureDecl:
         v = self.values
         (n0, n1), (p0, p1), d, r, (s0, s1) = self.cols
-        span = Span(line, s0, line, s1)
+        span = _span(Span, (line, s0, line, s1))
         direction = radius = None
         if d is not None:
-            direction = A.Triple(v[3], v[4], v[5], Span(line, d[0], line, d[1]))
+            direction = A.Triple(v[3], v[4], v[5], _span(Span, (line, d[0], line, d[1])))
             if r is not None:
-                radius = A.Number(v[6], Span(line, r[0], line, r[1]))
-        return A.FeatureDecl(A.Name(self.name, Span(line, n0, line, n1)), self.kind,
-                             A.Triple(v[0], v[1], v[2], Span(line, p0, line, p1)),
+                radius = A.Number(v[6], _span(Span, (line, r[0], line, r[1])))
+        return A.FeatureDecl(A.Name(self.name, _span(Span, (line, n0, line, n1))), self.kind,
+                             A.Triple(v[0], v[1], v[2], _span(Span, (line, p0, line, p1))),
                              direction, radius, None, span, self.text)
 
 
@@ -430,13 +433,15 @@ class _TerbodLine:
         self.cols = cols
 
     def parsed(self, line: int) -> _Terbod:
-        return _Terbod(Span(line, self.cols[0], line, self.cols[1]))
+        return _Terbod(_span(Span, (line, self.cols[0], line, self.cols[1])))
 
 
 def _feature_line(content: str) -> _FeatureLine | None:
     """`NAME = KIND/ n, n, ...` with exactly the kind's count of inline numbers."""
     m = _FEATURE_HEAD_RE.match(content)
-    kind = None if m is None else FEATURE_WORDS.get(m.group(2).upper())
+    if m is None:
+        return None
+    kind = FEATURE_WORDS.get(m.group(2).upper())
     if kind is None:
         return None
     name = m.group(1).upper()
@@ -502,7 +507,7 @@ class _FastLines:
                 return None
             s1, e1 = m.span(1)
             span = Span(line, s1 + 1, line, m.end(m.lastindex) + 1)  # type: ignore[arg-type]
-            return _BodyHeader(A.Name(name, Span(line, s1 + 1, line, e1 + 1)), span, content.strip())
+            return _BodyHeader(A.Name(name, _span(Span, (line, s1 + 1, line, e1 + 1))), span, content.strip())
         m = _FIX_BODY_RE.match(content)
         if m is not None:
             name = m.group(2).upper()
@@ -510,10 +515,10 @@ class _FastLines:
                 return None
             hs, he = m.span(1)
             s2, e2 = m.span(2)
-            span = Span(line, hs + 1, line, e2 + 1)
+            span = _span(Span, (line, hs + 1, line, e2 + 1))
             text = content.strip()
             return A.RelationStmt(RelationKind.FIX_BODY, None, None,
-                                  A.Name(name, Span(line, s2 + 1, line, e2 + 1)), span, text)
+                                  A.Name(name, _span(Span, (line, s2 + 1, line, e2 + 1))), span, text)
         return None
 
 
@@ -524,11 +529,11 @@ def _relation(m: re.Match[str], content: str, line: int) -> A.RelationStmt | Non
     if f1 in RESERVED or b1 in RESERVED or f2 in RESERVED or b2 in RESERVED:
         return None
     (_, _), (hs, _), (s2, e2), _, (s4, e4), (s5, e5), _, (s7, e7) = m.regs
-    a = A.FeatureRef(A.Name(f1, Span(line, s2 + 1, line, e2 + 1)),
-                     A.Name(b1, Span(line, s4 + 1, line, e4 + 1)), Span(line, s2 + 1, line, e4 + 1))
-    b = A.FeatureRef(A.Name(f2, Span(line, s5 + 1, line, e5 + 1)),
-                     A.Name(b2, Span(line, s7 + 1, line, e7 + 1)), Span(line, s5 + 1, line, e7 + 1))
-    span = Span(line, hs + 1, line, e7 + 1)
+    a = A.FeatureRef(A.Name(f1, _span(Span, (line, s2 + 1, line, e2 + 1))),
+                     A.Name(b1, _span(Span, (line, s4 + 1, line, e4 + 1))), _span(Span, (line, s2 + 1, line, e4 + 1)))
+    b = A.FeatureRef(A.Name(f2, _span(Span, (line, s5 + 1, line, e5 + 1))),
+                     A.Name(b2, _span(Span, (line, s7 + 1, line, e7 + 1))), _span(Span, (line, s5 + 1, line, e7 + 1)))
+    span = _span(Span, (line, hs + 1, line, e7 + 1))
     text = content.strip()
     return A.RelationStmt(RELATION_HEADS[g(1).upper()], a, b, None, span, text)
 
