@@ -124,7 +124,7 @@ def build_network(model: Model) -> Network:
     stated = net.stated
     add = stated.append
     cosets = _CosetCache()
-    get_coset = cosets.get
+    by_id = cosets.by_id
     bodies = model.bodies
     FIX_BODY = RelationKind.FIX_BODY
     # links that hold at the identity share one coset object (cosets are immutable values)
@@ -141,7 +141,9 @@ def build_network(model: Model) -> Network:
         ra, rb = r.a, r.b
         assert ra is not None and rb is not None
         na, nb = node[(ra.body, r.situation)], node[(rb.body, r.situation)]
-        coset = get_coset(r, bodies[ra.body].features[ra.feature], bodies[rb.body].features[rb.feature])
+        fa, fb = bodies[ra.body].features[ra.feature], bodies[rb.body].features[rb.feature]
+        hit = by_id.get((id(r.kind), id(fa.kind), id(fb.kind), id(fa.feature2body), id(fb.feature2body)))
+        coset = hit[0] if hit is not None else cosets.get(r, fa, fb)
         if coset is None:
             net.non_coset.append(NonCoset(i, na, nb, prov.source))  # type: ignore[arg-type]
         else:

@@ -54,16 +54,15 @@ def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: n
         ra, rb = r.a, r.b
         fa = features[ra.body][ra.feature]  # type: ignore[union-attr]
         fb = features[rb.body][rb.feature]  # type: ignore[union-attr]
-        pa, pb = pindex[(ra.body, r.situation)], pindex[(rb.body, r.situation)]  # type: ignore[union-attr]
         if kind is AGAINST:
             if fa.kind is not FACE:
-                fa, fb, pa, pb = fb, fa, pb, pa
+                fa, fb, ra, rb = fb, fa, rb, ra
             key: object = (id(kind), id(fb.kind))
         else:
             key = id(kind)
         g = groups.get(key)
         if g is None:
-            g = groups[key] = (kind, fb.kind if kind is AGAINST else None, [], [], [], [], [], [])
+            g = groups[key] = (kind, fb.kind if kind is AGAINST else None, [], [])
         A, B = fa.feature2body, fb.feature2body
         ja = frame_row.get(id(A))
         if ja is None:
@@ -73,20 +72,18 @@ def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: n
         if jb is None:
             jb = frame_row[id(B)] = len(frames)
             frames.append(B)
-        g[2].append(i)
-        g[3].append(pa)
-        g[4].append(pb)
-        g[5].append(ja)
-        g[6].append(jb)
-        g[7].append(fb.radius or 0.0)
+        s = r.situation
+        g[2].append((i, pindex[(ra.body, s)], pindex[(rb.body, s)], ja, jb))  # type: ignore[union-attr]
+        g[3].append(fb.radius or 0.0)
     if fix_idx:
         P = P_all[np.array(fix_rows, dtype=np.intp)]
         size[fix_idx] = np.maximum(np.max(np.abs(P[:, :3, 3]), axis=1),
                                    _rot_defect(np.broadcast_to(np.eye(3), (len(fix_idx), 3, 3)), P[:, :3, :3]))
     F_all = _stacked(frames) if frames else np.zeros((0, 4, 4))
-    for kind, other, idx, Pa, Pb, Fa, Fb, rad in groups.values():
-        Wa = np.matmul(P_all[np.array(Pa, dtype=np.intp)], F_all[np.array(Fa, dtype=np.intp)])
-        Wb = np.matmul(P_all[np.array(Pb, dtype=np.intp)], F_all[np.array(Fb, dtype=np.intp)])
+    for kind, other, rows, rad in groups.values():
+        idx, Pa, Pb, Fa, Fb = np.array(rows, dtype=np.intp).T
+        Wa = np.matmul(P_all[Pa], F_all[Fa])
+        Wb = np.matmul(P_all[Pb], F_all[Fb])
         oa, za, ob, zb = Wa[:, :3, 3], Wa[:, :3, 2], Wb[:, :3, 3], Wb[:, :3, 2]
         d = ob - oa
         dist = np.einsum("ni,ni->n", d, za)
