@@ -113,3 +113,63 @@ NAMED_SHAPES = ["{0} = FACE/ 0, 0, 0, 0, 0, -1", "{0} = BODY/", "FIX / {0}", "AG
 def test_every_name_position_with_reserved_and_keyword_names(shape: str, word: str) -> None:
     line = shape.format(word)
     assert_same(f"B1 = BODY/\n{line}\nTERBOD\n{line}\n")
+
+
+# --- repeated blocks: the model builder reuses a block it built before ---------------------
+
+def _models(source: str) -> tuple[object, object]:
+    from rapt.pipeline import check_source
+    from tests.syntax.test_syntax_streaming import diagnostics_summary, model_summary
+    out = []
+    for fast in (True, False):
+        P.FAST_PATH = fast
+        try:
+            checked = check_source(source, "p.rapt", keep_tree=False)
+        finally:
+            P.FAST_PATH = True
+        out.append((model_summary(checked.model), diagnostics_summary(checked)))
+    return out[0], out[1]
+
+
+PART = "  BOT = FACE/ 0, 0, 0, 0, 0, -1\n  SHAFT = SHAFT/ 0, 0, 0, 0, 0, -1, 5\n  TOP = FACE/ 0, 0, 10, 0, 0, 1\n"
+
+
+def test_repeated_blocks_give_the_model_of_the_token_path() -> None:
+    blocks = "".join(f"B{i} = BODY/\n{PART}TERBOD\n" for i in range(5))
+    # the same lines at other columns and line offsets, a comment between, a REFDIR line
+    blocks += "B5 = BODY/\n" + PART.replace("  ", "\t") + "TERBOD\nB6 = BODY/\n$$ note\n" + PART + "TERBOD\n"
+    blocks += "B7 = BODY/\n" + PART + "  X = EDGE/ 0,0,0, 0,0,1, REFDIR, 1,0,0\nTERBOD\n"
+    relations = "FIX / B0\n" + "".join(f"AGAINST / BOT OF B{i}, TOP OF B{i - 1}\n" for i in range(1, 8))
+    fast, slow = _models(blocks + relations)
+    assert fast == slow
+    assert fast[0] is not None and not fast[1]
+    bodies = fast[0][0]
+    lines = [f[4].line for b in bodies for f in b[2]]
+    assert len(lines) == len(set(lines)) == 3 * 8 + 1   # every feature at its own line
+
+
+def test_a_repeated_block_with_a_mistake_is_reported_every_time() -> None:
+    bad = "  BOT = FACE/ 0, 0, 0, 0, 0, 0\n  BOT = FACE/ 0, 0, 0, 0, 0, 1\n  S = SHAFT/ 0, 0, 0, 0, 0, 1, 0\n"
+    source = "".join(f"B{i} = BODY/\n{bad}TERBOD\n" for i in range(3)) + "FIX / B0\n"
+    fast, slow = _models(source)
+    assert fast == slow
+    codes = [d[1].name for d in fast[1]]
+    assert codes.count("ZERO_VECTOR") == 3 and codes.count("DUPLICATE_NAME") == 3 and codes.count("BAD_RADIUS") == 3
+
+
+def test_features_read_as_a_tuple() -> None:
+    d = Diagnostics()
+    program = parse("B = BODY/\n" + PART + "TERBOD\nC = BODY/\n" + PART + "TERBOD\n", d)
+    b, c = program.statements
+    assert isinstance(b, A.BodyDecl) and isinstance(c, A.BodyDecl)
+    assert isinstance(b.features, A.Features) and b.features.shapes == c.features.shapes
+    assert b.features.lines == (2, 3, 4) and c.features.lines == (7, 8, 9)
+    assert len(b.features) == 3 and b.features[1].name.text == "SHAFT"
+    assert b.features == tuple(b.features) and b.features != c.features   # other lines, other spans
+    assert A.strip_positions(b.features) == A.strip_positions(c.features)
+    P.FAST_PATH = False
+    try:
+        slow = parse("B = BODY/\n" + PART + "TERBOD\n", Diagnostics()).statements[0]
+    finally:
+        P.FAST_PATH = True
+    assert isinstance(slow, A.BodyDecl) and slow.features.shapes is None and slow == b

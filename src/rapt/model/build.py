@@ -33,6 +33,9 @@ _DIRECTION_NAME = {
 }
 _RADIUS_TOL = 1e-9
 _FRAMES_KEPT = 1 << 16
+_BLOCKS_KEPT = 1 << 12
+# name, kind, feature2body, radius, and the columns of its name
+_MadeFeature = tuple[str, FeatureKind, np.ndarray, "float | None", int, int]
 _IDENTITY = np.eye(4)
 _IDENTITY.flags.writeable = False
 
@@ -64,6 +67,9 @@ class ModelBuilder:
         # (point, direction, refdir) -> the read-only frame, shared by features of equal
         # geometry (an assembly repeats its parts); cleared when it grows past _FRAMES_KEPT.
         self.frames: dict[tuple[object, ...], np.ndarray] = {}
+        # the shapes of a block's lines -> its features' (name, kind, frame, radius, name
+        # columns), for blocks built without a diagnostic; cleared past _BLOCKS_KEPT
+        self.blocks: dict[tuple[A.LineShape, ...], tuple[_MadeFeature, ...]] = {}
 
     # --- taking statements -------------------------------------------------------
     def take(self, s: A.Statement) -> None:
@@ -114,6 +120,8 @@ class ModelBuilder:
 
     def resolvable(self, decl: A.BodyDecl) -> bool:
         """True if every point and vector of the block is known now."""
+        if _shapes(decl) is not None:
+            return True  # fast-path lines: numbers only
         for f in decl.features:
             if type(f.point) is not A.Triple and not self.known(f.point):
                 return False
@@ -171,6 +179,29 @@ class ModelBuilder:
             and self.geometry[v.text].kind is A.GeometryKind.VECTOR
 
     def body(self, decl: A.BodyDecl) -> Body:
+        """The body of a block. A block textually equal to one built before without a
+        diagnostic (the same feature lines, see `A.Features.shapes`) is made from that
+        one's features: the same names, kinds, frames and radii, at its own lines."""
+        shapes = _shapes(decl)
+        if shapes is None:
+            return self.checked_body(decl)
+        made = self.blocks.get(shapes)
+        if made is not None:
+            name = decl.name.text
+            features = {}
+            for (fname, kind, T, radius, c0, c1), line in zip(made, decl.features.lines):
+                features[fname] = Feature(fname, kind, name, T, radius, _new_span(Span, (line, c0, line, c1)))
+            return Body(name, features, decl.name.span)
+        reported = len(self.diags.items)
+        body = self.checked_body(decl)
+        if len(self.diags.items) == reported and len(body.features) == len(shapes):
+            if len(self.blocks) >= _BLOCKS_KEPT:
+                self.blocks.clear()
+            self.blocks[shapes] = tuple((f.name, f.kind, f.feature2body, f.radius, f.span.column, f.span.end_column)
+                                        for f in body.features.values())
+        return body
+
+    def checked_body(self, decl: A.BodyDecl) -> Body:
         features: dict[str, Feature] = {}
         first_span: dict[str, Span] = {}
         for f in decl.features:
@@ -389,6 +420,15 @@ def _carries(held: dict[tuple[str, str], Span], carrier: str, target: str) -> bo
                 seen.add(part)
                 stack.append(part)
     return False
+
+
+def _shapes(decl: A.BodyDecl) -> tuple[A.LineShape, ...] | None:
+    features = decl.features
+    return features.shapes if type(features) is A.Features else None
+
+
+# tuple.__new__(Span, (...)) makes a Span without the NamedTuple's Python-level __new__
+_new_span = tuple.__new__
 
 
 def _span(v: A.Vec) -> Span:

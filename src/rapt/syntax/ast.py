@@ -21,7 +21,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 from enum import Enum
-from typing import Union
+from typing import Iterable, Iterator, Protocol, Sequence, Union, overload
 
 from rapt.diagnostics import Span
 from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
@@ -99,12 +99,77 @@ class FeatureDecl:
     text: str
 
 
+class LineShape(Protocol):
+    """A feature line's parse that makes its node for any line number (the parser's)."""
+
+    def parsed(self, line: int) -> FeatureDecl: ...
+
+
+class Features(Sequence[FeatureDecl]):
+    """The features of a BODY block, in order; to every reader a tuple of FeatureDecl.
+
+    The parser gives most feature lines as a `LineShape` and a line number: the nodes are
+    made the first time anyone reads them. When every line came so, `shapes` is the tuple
+    of the shape objects (equal tuples: textually equal blocks of one parse) and `lines`
+    their line numbers, and a reader that knows the shapes (the model builder, for a block
+    it has seen before) need not make the nodes at all."""
+
+    __slots__ = ("_items", "_lines", "_nodes", "shapes")
+
+    def __init__(self, items: Iterable[FeatureDecl | LineShape], lines: Iterable[int] = ()) -> None:
+        self._items = tuple(items)
+        self._lines = tuple(lines)
+        self._nodes: tuple[FeatureDecl, ...] | None = None
+        # every item a shape (then `lines` has one line number per item)
+        self.shapes: tuple[LineShape, ...] | None = None
+        if self._lines and len(self._lines) == len(self._items) \
+                and not any(isinstance(i, FeatureDecl) for i in self._items):
+            self.shapes = self._items  # type: ignore[assignment]
+
+    @property
+    def lines(self) -> tuple[int, ...]:
+        return self._lines
+
+    @property
+    def nodes(self) -> tuple[FeatureDecl, ...]:
+        if self._nodes is None:
+            items, lines = self._items, self._lines
+            self._nodes = tuple(item if isinstance(item, FeatureDecl) else item.parsed(lines[i])
+                                for i, item in enumerate(items))
+        return self._nodes
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    @overload
+    def __getitem__(self, i: int) -> FeatureDecl: ...
+    @overload
+    def __getitem__(self, i: slice) -> tuple[FeatureDecl, ...]: ...
+
+    def __getitem__(self, i: int | slice) -> FeatureDecl | tuple[FeatureDecl, ...]:
+        return self.nodes[i]
+
+    def __iter__(self) -> Iterator[FeatureDecl]:
+        return iter(self.nodes)
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, (Features, tuple)):
+            return self.nodes == tuple(other)
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(self.nodes)
+
+    def __repr__(self) -> str:
+        return f"Features({self.nodes!r})"
+
+
 @dataclass(slots=True, unsafe_hash=True)
 class BodyDecl:
     """`NAME = BODY/`, its features, `TERBOD`. `span` covers the whole block."""
 
     name: Name
-    features: tuple[FeatureDecl, ...]
+    features: Features
     header: Span          # the `NAME = BODY/` statement
     end: Span | None      # the TERBOD statement; None when the block was not closed
     span: Span
@@ -165,6 +230,8 @@ def strip_positions(node: object) -> object:
     """
     if isinstance(node, Span):
         return NO_SPAN
+    if isinstance(node, Features):
+        return Features(strip_positions(n) for n in node)  # type: ignore[misc]
     if isinstance(node, tuple):
         return tuple(strip_positions(n) for n in node)
     if dataclasses.is_dataclass(node) and not isinstance(node, type):
@@ -214,7 +281,7 @@ def _dump(node: object, depth: int, label: str, out: list[str], spans: bool) -> 
         out.append(pad + _span_text(node))
     elif isinstance(node, Enum):
         out.append(pad + node.name)
-    elif isinstance(node, tuple):
+    elif isinstance(node, (tuple, Features)):
         out.append(pad + f"[{len(node)}]")
         for item in node:
             _dump(item, depth + 1, "", out, spans)

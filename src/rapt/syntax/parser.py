@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Iterator, NamedTuple
+from typing import Iterator, Union
 
 from rapt.diagnostics import Code, Diagnostics, Span
 from rapt.diagnostics.suggest import did_you_mean
@@ -325,15 +325,20 @@ class _OpenBody:
         self.name = name
         self.header = header
         self.text = text
-        self.features: list[A.FeatureDecl] = []
+        self.items: list[A.FeatureDecl | A.LineShape] = []   # the features, in order
+        self.lines: list[int] = []                            # the line of each
         # Set once a statement that belongs outside was found in the block and
         # reported: the block then closes quietly, so one mistake gives one error.
         self.interrupted = False
 
     def close(self, end: Span | None) -> A.BodyDecl:
-        last = end or (self.features[-1].span if self.features else self.header)
-        return A.BodyDecl(self.name, tuple(self.features), self.header, end,
-                          _join(self.header, last), self.text)
+        features = A.Features(self.items, self.lines)
+        last = end or (features[-1].span if self.items else self.header)
+        return A.BodyDecl(self.name, features, self.header, end, _join(self.header, last), self.text)
+
+    def add(self, feature: A.FeatureDecl) -> None:
+        self.items.append(feature)
+        self.lines.append(feature.span.line)
 
 
 # --- the fast path ------------------------------------------------------------------
@@ -371,16 +376,22 @@ _FIX_BODY_RE = re.compile(_W + "(FIX)" + _W + "/" + _W + _ID + _W + r"\Z", _FLAG
 _SHAPES_KEPT = 4096
 
 
-class _BodyHeader(NamedTuple):
+class _BodyHeader:
     """`NAME = BODY/`, as the fast path gives it."""
 
-    name: A.Name
-    span: Span
-    text: str
+    __slots__ = ("name", "span", "text")
+
+    def __init__(self, name: A.Name, span: Span, text: str) -> None:
+        self.name = name
+        self.span = span
+        self.text = text
 
 
-class _Terbod(NamedTuple):
-    span: Span
+class _Terbod:
+    __slots__ = ("span",)
+
+    def __init__(self, span: Span) -> None:
+        self.span = span
 
 
 def _head(node: A.RelationStmt) -> tuple[str, Span]:
@@ -412,6 +423,10 @@ class _FeatureLine:
         self.cols = cols
         self.text = text
 
+    def at(self, line: int) -> tuple[_FeatureLine, int]:
+        """What the fast path hands on: the node is made only if someone reads it."""
+        return (self, line)
+
     def parsed(self, line: int) -> A.FeatureDecl:
         v = self.values
         (n0, n1), (p0, p1), d, r, (s0, s1) = self.cols
@@ -432,7 +447,7 @@ class _TerbodLine:
     def __init__(self, cols: tuple[int, int]) -> None:
         self.cols = cols
 
-    def parsed(self, line: int) -> _Terbod:
+    def at(self, line: int) -> _Terbod:
         return _Terbod(_span(Span, (line, self.cols[0], line, self.cols[1])))
 
 
@@ -469,6 +484,9 @@ def _feature_line(content: str) -> _FeatureLine | None:
     return _FeatureLine(kind, name, values, cols, content.strip())
 
 
+_FastStatement = Union[tuple[_FeatureLine, int], A.RelationStmt, _BodyHeader, _Terbod]
+
+
 class _FastLines:
     """The fast path of one parse: ``fast(content, line)`` is the parsed statement of one
     whole line, or None to take the general path.
@@ -482,10 +500,10 @@ class _FastLines:
     def __init__(self) -> None:
         self.shapes: dict[str, _FeatureLine | _TerbodLine] = {}
 
-    def __call__(self, content: str, line: int) -> A.FeatureDecl | A.RelationStmt | _BodyHeader | _Terbod | None:
+    def __call__(self, content: str, line: int) -> _FastStatement | None:
         shape = self.shapes.get(content)
         if shape is not None:
-            return shape.parsed(line)
+            return shape.at(line)
         m = _RELATION_RE.match(content)
         if m is not None:
             return _relation(m, content, line)
@@ -499,7 +517,7 @@ class _FastLines:
             if len(self.shapes) >= _SHAPES_KEPT:
                 self.shapes.clear()
             self.shapes[content] = shape
-            return shape.parsed(line)
+            return shape.at(line)
         m = _BODY_RE.match(content)
         if m is not None:
             name = m.group(1).upper()
@@ -538,7 +556,7 @@ def _relation(m: re.Match[str], content: str, line: int) -> A.RelationStmt | Non
     return A.RelationStmt(RELATION_HEADS[g(1).upper()], a, b, None, span, text)
 
 
-def _fast_line(content: str, line: int) -> A.FeatureDecl | A.RelationStmt | _BodyHeader | _Terbod | None:
+def _fast_line(content: str, line: int) -> _FastStatement | None:
     """The fast path on one line, without a cache (for tests)."""
     return _FastLines()(content, line)
 
@@ -588,18 +606,23 @@ class StatementReader:
         body: _OpenBody | None = None
         self.span = last = Span(1, 1, 1, 1)
         fast = _FastLines() if FAST_PATH else None
-        lexed: Iterator[Statement | A.FeatureDecl | A.RelationStmt | _BodyHeader | _Terbod] = \
+        lexed: Iterator[Statement | _FastStatement] = \
             statements(self.source, diags, fast)
+        last_feature: tuple[_FeatureLine, int] | None = None   # when the last statement was one
         for stmt in lexed:
-            last = stmt.span
             kind = type(stmt)
-            if kind is A.FeatureDecl:
-                assert isinstance(stmt, A.FeatureDecl)
+            if kind is tuple:  # a feature line: (its shape, its line number)
+                assert isinstance(stmt, tuple)
+                shape, number = last_feature = stmt
                 if body is None:
-                    diags.error(Code.FEATURE_OUTSIDE_BODY, stmt.name.span, feature=stmt.name.text)
+                    node = shape.parsed(number)
+                    diags.error(Code.FEATURE_OUTSIDE_BODY, node.name.span, feature=node.name.text)
                 else:
-                    body.features.append(stmt)
+                    body.items.append(shape)
+                    body.lines.append(number)
                 continue
+            assert not isinstance(stmt, tuple)
+            last, last_feature = stmt.span, None
             if kind is A.RelationStmt:
                 assert isinstance(stmt, A.RelationStmt)
                 if body is not None and not body.interrupted:
@@ -629,18 +652,18 @@ class StatementReader:
             first, second = p.peek(0), p.peek(1)
             try:
                 if first.kind is Tok.NAME and second.kind is Tok.EQUALS:
-                    node = p.definition()
-                    if isinstance(node, A.Name):
-                        closed, body = _open_body(node, stmt.span, stmt.text, body, diags)
+                    defined = p.definition()
+                    if isinstance(defined, A.Name):
+                        closed, body = _open_body(defined, stmt.span, stmt.text, body, diags)
                         if closed is not None:
                             yield closed
-                    elif isinstance(node, A.FeatureDecl):
+                    elif isinstance(defined, A.FeatureDecl):
                         if body is None:
-                            diags.error(Code.FEATURE_OUTSIDE_BODY, node.name.span, feature=node.name.text)
+                            diags.error(Code.FEATURE_OUTSIDE_BODY, defined.name.span, feature=defined.name.text)
                         else:
-                            body.features.append(node)
+                            body.add(defined)
                     else:
-                        yield node
+                        yield defined
                     continue
                 if first.kind is not Tok.NAME:
                     raise p.fail(first.span, f"a statement starts with a word, not {first.describe()}")
@@ -685,4 +708,6 @@ class StatementReader:
             if not body.interrupted:
                 diags.error(Code.UNCLOSED_BODY, body.name.span, body=body.name.text)
             yield body.close(None)
+        if last_feature is not None:
+            last = last_feature[0].parsed(last_feature[1]).span
         self.span = Span(1, 1, last.end_line, last.end_column)
