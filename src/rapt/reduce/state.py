@@ -56,7 +56,7 @@ class State:
         hit = self._inverses.get(id(T))
         if hit is None:
             hit = (T, tf.inverse(T))
-            if len(self._inverses) < 4096:
+            if len(self._inverses) < 1024:
                 self._inverses[id(T)] = hit
         return hit[1]
 

@@ -15,6 +15,7 @@ from rapt.solve.check import Poses, Violation, statement_terms
 
 FK = FeatureKind
 RK = RelationKind
+_CHUNK = 4096   # relations per batch
 
 
 def _rot_defect(Ra: np.ndarray, Rb: np.ndarray) -> np.ndarray:
@@ -81,34 +82,47 @@ def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: n
                                    _rot_defect(np.broadcast_to(np.eye(3), (len(fix_idx), 3, 3)), P[:, :3, :3]))
     F_all = _stacked(frames) if frames else np.zeros((0, 4, 4))
     for kind, other, rows, rad in groups.values():
-        idx, Pa, Pb, Fa, Fb = np.array(rows, dtype=np.intp).T
-        Wa = np.matmul(P_all[Pa], F_all[Fa])
-        Wb = np.matmul(P_all[Pb], F_all[Fb])
-        oa, za, ob, zb = Wa[:, :3, 3], Wa[:, :3, 2], Wb[:, :3, 3], Wb[:, :3, 2]
-        d = ob - oa
-        dist = np.einsum("ni,ni->n", d, za)
-        amax = lambda a: np.max(np.abs(a), axis=1)  # noqa: E731
-        if kind is RK.AGAINST:
-            if other is FK.FACE:
-                s = np.maximum(amax(za + zb), np.abs(dist))
-            elif other is FK.SHAFT:
-                s = np.maximum(np.abs(np.einsum("ni,ni->n", za, zb)), np.abs(dist - np.array(rad)))
-            elif other is FK.EDGE:
-                s = np.maximum(np.abs(np.einsum("ni,ni->n", za, zb)), np.abs(dist))
-            else:
-                s = np.abs(dist)
-        elif kind is RK.FITS:
-            s = np.maximum(amax(za + zb), amax(np.cross(d, za)))
-        elif kind is RK.COAXIAL:
-            s = np.maximum(amax(za - zb), amax(np.cross(d, za)))
-        elif kind is RK.COPLANAR:
-            s = np.maximum(amax(za - zb), np.abs(dist))
-        elif kind is RK.PARLEL:
-            s = amax(za - zb)
-        else:  # FIX of two features
-            s = np.maximum(amax(ob - oa), _rot_defect(Wa[:, :3, :3], Wb[:, :3, :3]))
-        size[idx] = s
+        table = np.array(rows, dtype=np.intp)
+        del rows[:]
+        radii = np.array(rad)
+        # in chunks: the gathered poses and frames of a whole group would set the peak
+        # memory of the solve; each row is computed on its own, so chunks change nothing
+        for start in range(0, table.shape[0], _CHUNK):
+            stop = start + _CHUNK
+            idx, Pa, Pb, Fa, Fb = table[start:stop].T
+            size[idx] = _group_sizes(kind, other, P_all[Pa], F_all[Fa], P_all[Pb], F_all[Fb], radii[start:stop])
     return size
+
+
+def _group_sizes(kind: RelationKind, other: FeatureKind | None, Pa: np.ndarray, Fa: np.ndarray, Pb: np.ndarray,
+                 Fb: np.ndarray, rad: np.ndarray) -> np.ndarray:
+    """The residual size of each relation of one kind (and other feature kind, for AGAINST)."""
+    Wa = np.matmul(Pa, Fa)
+    Wb = np.matmul(Pb, Fb)
+    oa, za, ob, zb = Wa[:, :3, 3], Wa[:, :3, 2], Wb[:, :3, 3], Wb[:, :3, 2]
+    d = ob - oa
+    dist = np.einsum("ni,ni->n", d, za)
+    amax = lambda a: np.max(np.abs(a), axis=1)  # noqa: E731
+    if kind is RK.AGAINST:
+        if other is FK.FACE:
+            s = np.maximum(amax(za + zb), np.abs(dist))
+        elif other is FK.SHAFT:
+            s = np.maximum(np.abs(np.einsum("ni,ni->n", za, zb)), np.abs(dist - rad))
+        elif other is FK.EDGE:
+            s = np.maximum(np.abs(np.einsum("ni,ni->n", za, zb)), np.abs(dist))
+        else:
+            s = np.abs(dist)
+    elif kind is RK.FITS:
+        s = np.maximum(amax(za + zb), amax(np.cross(d, za)))
+    elif kind is RK.COAXIAL:
+        s = np.maximum(amax(za - zb), amax(np.cross(d, za)))
+    elif kind is RK.COPLANAR:
+        s = np.maximum(amax(za - zb), np.abs(dist))
+    elif kind is RK.PARLEL:
+        s = amax(za - zb)
+    else:  # FIX of two features
+        s = np.maximum(amax(ob - oa), _rot_defect(Wa[:, :3, :3], Wb[:, :3, :3]))
+    return s
 
 
 def batched_violations(model: Model, poses: Poses, scale: float, tol: float = 1e-7) -> list[Violation]:
