@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from . import _structure
-from .cosets import Coset
+from .cosets import Coset, _coset
 from .subgroups import Subgroup
 from .tolerance import DEFAULT_TOL, Tolerance
 
@@ -41,9 +41,12 @@ def compose_cosets(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Compos
     """
     H2t = c2.group.conjugate(c1.rep)
     H = _structure.product_subgroup(c1.group, H2t, tol)
+    out = object.__new__(Composition)  # frozen: filling __dict__ is cheaper than its __init__
     if H is not None:  # the product is the subgroup H: its dimension is H's (tests hold them equal)
-        return Composition(Coset(H, c1.rep @ c2.rep), H.dim)
-    return Composition(None, _structure.product_dim(c1.group, H2t, tol))
+        out.__dict__.update(coset=_coset(H, c1.rep @ c2.rep), dim=H.dim)
+    else:
+        out.__dict__.update(coset=None, dim=_structure.product_dim(c1.group, H2t, tol))
+    return out
 
 
 def product_dim(H1: Subgroup, H2: Subgroup, tol: Tolerance = DEFAULT_TOL) -> int:

@@ -59,11 +59,11 @@ class Coset:
     def inverse(self) -> Coset:
         """The set of inverses: rep^-1 H = (rep^-1 H rep) rep^-1."""
         ri = inverse(self.rep)
-        return Coset(self.group.conjugate(ri), ri)
+        return _coset(self.group.conjugate(ri), ri)
 
     def transport(self, left: np.ndarray, right: np.ndarray) -> Coset:
         """left @ C @ right = (left H left^-1) (left rep right)."""
-        return Coset(self.group.conjugate(left), left @ self.rep @ right)
+        return _coset(self.group.conjugate(left), left @ self.rep @ right)
 
     def element(self, params: ArrayLike) -> np.ndarray:
         """group.element(params) @ rep."""
@@ -78,3 +78,16 @@ class Coset:
 
     def __repr__(self) -> str:
         return f"Coset({self.group.describe()}; rep translation {np.round(self.rep[:3, 3], 6).tolist()})"
+
+
+_new = object.__new__
+
+
+def _coset(group: Subgroup, rep: np.ndarray) -> Coset:
+    """Coset(group, rep) for a rep known to be 4x4 (a product or inverse of 4x4 arrays): a
+    frozen dataclass's generated __init__ costs more than filling its __dict__ directly."""
+    c = _new(Coset)
+    d = c.__dict__
+    d["group"] = group
+    d["rep"] = rep
+    return c

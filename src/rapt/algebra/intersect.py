@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from . import _vec as V
 from ._structure import decompose, intersect_subgroups, residual, sub_sum
 from ._vec import Mat, Vec
-from .cosets import Coset
+from .cosets import Coset, _coset
 from .subgroups import Subgroup, SubgroupKind, Subspace, join, split
 from .tolerance import DEFAULT_TOL, Tolerance
 
@@ -70,7 +70,7 @@ def intersect(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Intersectio
     ok = ang <= tol.angular and lin <= tol.linear
     coset = None
     if ok:
-        coset = Coset(Kg, join(V.matmul(r, R1), V.add(V.matvec(r, t1), t)))
+        coset = _coset(Kg, join(V.matmul(r, R1), V.add(V.matvec(r, t1), t)))
     # Frozen dataclass: fill __dict__ directly (the generated __init__ costs more than the rest).
     out = object.__new__(Intersection)
     out.__dict__.update(

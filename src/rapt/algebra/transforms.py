@@ -78,14 +78,17 @@ def half_turn_x() -> np.ndarray:
     return _HALF_TURN_X.copy()
 
 
+_fromiter = np.fromiter
+_FLOAT = np.dtype(float)
+
+
 def inverse(T: np.ndarray) -> np.ndarray:
     """Inverse of a rigid transform (closed form, no general matrix inverse)."""
-    Ti = np.empty((4, 4))
     Rt = T[:3, :3].T
-    Ti[:3, :3] = Rt
-    Ti[:3, 3] = -(Rt @ T[:3, 3])
-    Ti[3] = (0.0, 0.0, 0.0, 1.0)
-    return Ti
+    # the translation by numpy's own product (its rounding), the rest as plain floats
+    p0, p1, p2 = (Rt @ T[:3, 3]).tolist()
+    (a, b, c), (d, e, f), (g, h, i) = Rt.tolist()
+    return _fromiter((a, b, c, -p0, d, e, f, -p1, g, h, i, -p2, 0.0, 0.0, 0.0, 1.0), _FLOAT, 16).reshape(4, 4)
 
 
 def compose(A2B: np.ndarray, B2C: np.ndarray) -> np.ndarray:
