@@ -3,21 +3,69 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Iterator, NamedTuple
+from typing import Iterator
 
 from rapt.diagnostics.codes import Code
 
 
-class Span(NamedTuple):
+_FIELD = 32                      # bits per field of a packed Span
+_MASK = (1 << _FIELD) - 1
+COLUMN_SHIFT = 2 * _FIELD        # where a packed Span's column starts
+
+
+class Span(int):
     """A region of the source: 1-based line and column, end exclusive.
 
-    A NamedTuple, not a dataclass: every AST node has one, and this is twice as cheap
-    to make; it is immutable, ordered and hashable all the same."""
+    Packed in one int, the fields of `_FIELD` bits each, most significant first (line,
+    column, end_line, end_column), so spans order, compare and hash as those tuples do.
+    An int rather than a tuple because a model keeps one per feature and statement: a
+    packed span is 48 bytes, where a 4-tuple is 80 and its line number another 32.
+    See `on_line` for making many spans of one line cheaply."""
 
-    line: int
-    column: int
-    end_line: int
-    end_column: int
+    __slots__ = ()
+
+    def __new__(cls, line: int, column: int, end_line: int, end_column: int) -> "Span":
+        for v in (line, column, end_line, end_column):
+            if not 0 <= v <= _MASK:
+                raise ValueError(f"span field {v} out of range")
+        return int.__new__(cls, (((line << _FIELD | column) << _FIELD | end_line) << _FIELD) | end_column)
+
+    @staticmethod
+    def on_line(line: int) -> int:
+        """The line bits of a span within one line: ``int.__new__(Span, Span.on_line(n) |
+        column << COLUMN_SHIFT | end_column)`` is ``Span(n, column, n, end_column)``, without
+        the checks, for code that makes many spans of a line at once (the parser's fast path)."""
+        return (line << (3 * _FIELD)) | (line << _FIELD)
+
+    @property
+    def line(self) -> int:
+        return int(self) >> (3 * _FIELD)
+
+    @property
+    def column(self) -> int:
+        return (int(self) >> (2 * _FIELD)) & _MASK
+
+    @property
+    def end_line(self) -> int:
+        return (int(self) >> _FIELD) & _MASK
+
+    @property
+    def end_column(self) -> int:
+        return int(self) & _MASK
+
+    def __bool__(self) -> bool:
+        return True
+
+    def __repr__(self) -> str:
+        return f"Span({self.line}, {self.column}, {self.end_line}, {self.end_column})"
+
+    __str__ = __repr__
+
+    def __format__(self, spec: str) -> str:
+        return format(repr(self), spec)
+
+    def __getnewargs__(self) -> tuple[int, int, int, int]:  # type: ignore[override]
+        return (self.line, self.column, self.end_line, self.end_column)
 
     @staticmethod
     def at(line: int, column: int, length: int = 1) -> "Span":
@@ -98,7 +146,7 @@ class Diagnostics:
     def sorted(self) -> list[Diagnostic]:
         return sorted(
             self.items,
-            key=lambda d: (d.span.line, d.span.column) if d.span else (10**9, 0),
+            key=lambda d: (d.span.line, d.span.column) if d.span is not None else (10**9, 0),
         )
 
     def __iter__(self) -> Iterator[Diagnostic]:

@@ -19,6 +19,7 @@ from typing import Iterable
 import numpy as np
 
 from rapt.diagnostics import Code, Diagnostics, Severity, Span
+from rapt.diagnostics.core import COLUMN_SHIFT
 from rapt.diagnostics.suggest import did_you_mean
 from rapt.model import frames
 from rapt.model.kinds import RELATION_SPECS, ActionKind, FeatureKind, RelationKind
@@ -34,8 +35,8 @@ _DIRECTION_NAME = {
 _RADIUS_TOL = 1e-9
 _FRAMES_KEPT = 1 << 16
 _BLOCKS_KEPT = 1 << 12
-# name, kind, feature2body, radius, and the columns of its name
-_MadeFeature = tuple[str, FeatureKind, np.ndarray, "float | None", int, int]
+# name, kind, feature2body, radius, and the column bits of its name's span (Span.on_line)
+_MadeFeature = tuple[str, FeatureKind, np.ndarray, "float | None", int]
 _IDENTITY = np.eye(4)
 _IDENTITY.flags.writeable = False
 
@@ -189,15 +190,16 @@ class ModelBuilder:
         if made is not None:
             name = decl.name.text
             features = {}
-            for (fname, kind, T, radius, c0, c1), line in zip(made, decl.features.lines):
-                features[fname] = Feature(fname, kind, name, T, radius, _new_span(Span, (line, c0, line, c1)))
+            for (fname, kind, T, radius, columns), line in zip(made, decl.features.lines):
+                features[fname] = Feature(fname, kind, name, T, radius, _new(Span, Span.on_line(line) | columns))
             return Body(name, features, decl.name.span)
         reported = len(self.diags.items)
         body = self.checked_body(decl)
         if len(self.diags.items) == reported and len(body.features) == len(shapes):
             if len(self.blocks) >= _BLOCKS_KEPT:
                 self.blocks.clear()
-            self.blocks[shapes] = tuple((f.name, f.kind, f.feature2body, f.radius, f.span.column, f.span.end_column)
+            self.blocks[shapes] = tuple((f.name, f.kind, f.feature2body, f.radius,
+                                         f.span.column << COLUMN_SHIFT | f.span.end_column)
                                         for f in body.features.values())
         return body
 
@@ -427,8 +429,8 @@ def _shapes(decl: A.BodyDecl) -> tuple[A.LineShape, ...] | None:
     return features.shapes if type(features) is A.Features else None
 
 
-# tuple.__new__(Span, (...)) makes a Span without the NamedTuple's Python-level __new__
-_new_span = tuple.__new__
+# int.__new__(Span, Span.on_line(line) | column bits): a Span of one line without the checks
+_new = int.__new__
 
 
 def _span(v: A.Vec) -> Span:

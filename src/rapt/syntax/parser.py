@@ -19,6 +19,7 @@ import re
 from typing import Iterator, Union
 
 from rapt.diagnostics import Code, Diagnostics, Span
+from rapt.diagnostics.core import COLUMN_SHIFT
 from rapt.diagnostics.suggest import did_you_mean
 from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
 from rapt.syntax import ast as A
@@ -401,9 +402,9 @@ def _head(node: A.RelationStmt) -> tuple[str, Span]:
     return word, Span(span.line, span.column, span.line, span.column + len(word))
 
 
-# Span(...) of a NamedTuple runs a Python-level __new__; tuple.__new__(Span, (...)) makes
-# the same Span in half the time, and the fast path makes five or more per line.
-_span = tuple.__new__
+# The fast path makes five or more spans per line: int.__new__(Span, line bits | column
+# bits) (see Span.on_line) is the same Span without Span()'s Python-level checks.
+_new = int.__new__
 _Cols = tuple[int, int]
 _Columns = tuple[_Cols, _Cols, "_Cols | None", "_Cols | None", _Cols]
 
@@ -414,13 +415,15 @@ class _FeatureLine:
     Columns are 1-based, end exclusive: `cols` holds (start, end) of the name, the
     point, the direction and the radius (None where absent) and of the statement."""
 
-    __slots__ = ("kind", "name", "values", "cols", "text")
+    __slots__ = ("kind", "name", "values", "cols", "bits", "text")
 
     def __init__(self, kind: FeatureKind, name: str, values: list[float], cols: _Columns, text: str) -> None:
         self.kind = kind
         self.name = name
         self.values = values
         self.cols = cols
+        # the column bits of each span (0 where absent)
+        self.bits = tuple(0 if c is None else (c[0] << COLUMN_SHIFT) | c[1] for c in cols)
         self.text = text
 
     def at(self, line: int) -> tuple[_FeatureLine, int]:
@@ -429,16 +432,16 @@ class _FeatureLine:
 
     def parsed(self, line: int) -> A.FeatureDecl:
         v = self.values
-        (n0, n1), (p0, p1), d, r, (s0, s1) = self.cols
-        span = _span(Span, (line, s0, line, s1))
+        n, p, d, r, s = self.bits
+        at = Span.on_line(line)
         direction = radius = None
-        if d is not None:
-            direction = A.Triple(v[3], v[4], v[5], _span(Span, (line, d[0], line, d[1])))
-            if r is not None:
-                radius = A.Number(v[6], _span(Span, (line, r[0], line, r[1])))
-        return A.FeatureDecl(A.Name(self.name, _span(Span, (line, n0, line, n1))), self.kind,
-                             A.Triple(v[0], v[1], v[2], _span(Span, (line, p0, line, p1))),
-                             direction, radius, None, span, self.text)
+        if d:
+            direction = A.Triple(v[3], v[4], v[5], _new(Span, at | d))
+            if r:
+                radius = A.Number(v[6], _new(Span, at | r))
+        return A.FeatureDecl(A.Name(self.name, _new(Span, at | n)), self.kind,
+                             A.Triple(v[0], v[1], v[2], _new(Span, at | p)),
+                             direction, radius, None, _new(Span, at | s), self.text)
 
 
 class _TerbodLine:
@@ -448,7 +451,7 @@ class _TerbodLine:
         self.cols = cols
 
     def at(self, line: int) -> _Terbod:
-        return _Terbod(_span(Span, (line, self.cols[0], line, self.cols[1])))
+        return _Terbod(Span(line, self.cols[0], line, self.cols[1]))
 
 
 def _feature_line(content: str) -> _FeatureLine | None:
@@ -525,7 +528,7 @@ class _FastLines:
                 return None
             s1, e1 = m.span(1)
             span = Span(line, s1 + 1, line, m.end(m.lastindex) + 1)  # type: ignore[arg-type]
-            return _BodyHeader(A.Name(name, _span(Span, (line, s1 + 1, line, e1 + 1))), span, content.strip())
+            return _BodyHeader(A.Name(name, Span(line, s1 + 1, line, e1 + 1)), span, content.strip())
         m = _FIX_BODY_RE.match(content)
         if m is not None:
             name = m.group(2).upper()
@@ -533,10 +536,10 @@ class _FastLines:
                 return None
             hs, he = m.span(1)
             s2, e2 = m.span(2)
-            span = _span(Span, (line, hs + 1, line, e2 + 1))
+            span = Span(line, hs + 1, line, e2 + 1)
             text = content.strip()
             return A.RelationStmt(RelationKind.FIX_BODY, None, None,
-                                  A.Name(name, _span(Span, (line, s2 + 1, line, e2 + 1))), span, text)
+                                  A.Name(name, Span(line, s2 + 1, line, e2 + 1)), span, text)
         return None
 
 
@@ -547,11 +550,12 @@ def _relation(m: re.Match[str], content: str, line: int) -> A.RelationStmt | Non
     if f1 in RESERVED or b1 in RESERVED or f2 in RESERVED or b2 in RESERVED:
         return None
     (_, _), (hs, _), (s2, e2), _, (s4, e4), (s5, e5), _, (s7, e7) = m.regs
-    a = A.FeatureRef(A.Name(f1, _span(Span, (line, s2 + 1, line, e2 + 1))),
-                     A.Name(b1, _span(Span, (line, s4 + 1, line, e4 + 1))), _span(Span, (line, s2 + 1, line, e4 + 1)))
-    b = A.FeatureRef(A.Name(f2, _span(Span, (line, s5 + 1, line, e5 + 1))),
-                     A.Name(b2, _span(Span, (line, s7 + 1, line, e7 + 1))), _span(Span, (line, s5 + 1, line, e7 + 1)))
-    span = _span(Span, (line, hs + 1, line, e7 + 1))
+    at = Span.on_line(line) + (1 << COLUMN_SHIFT) + 1   # the regs are 0-based: +1 to both columns
+    a = A.FeatureRef(A.Name(f1, _new(Span, at + (s2 << COLUMN_SHIFT | e2))),
+                     A.Name(b1, _new(Span, at + (s4 << COLUMN_SHIFT | e4))), _new(Span, at + (s2 << COLUMN_SHIFT | e4)))
+    b = A.FeatureRef(A.Name(f2, _new(Span, at + (s5 << COLUMN_SHIFT | e5))),
+                     A.Name(b2, _new(Span, at + (s7 << COLUMN_SHIFT | e7))), _new(Span, at + (s5 << COLUMN_SHIFT | e7)))
+    span = _new(Span, at + (hs << COLUMN_SHIFT | e7))
     text = content.strip()
     return A.RelationStmt(RELATION_HEADS[g(1).upper()], a, b, None, span, text)
 

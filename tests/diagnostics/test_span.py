@@ -1,0 +1,42 @@
+"""Span is one packed int: it must read, order, compare and copy as the tuple
+(line, column, end_line, end_column) it stands for."""
+from __future__ import annotations
+
+import copy
+import pickle
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rapt.diagnostics import Span
+from rapt.diagnostics.core import COLUMN_SHIFT
+
+fields = st.tuples(*[st.integers(0, 2**32 - 1)] * 4)
+
+
+@settings(max_examples=300, deadline=None)
+@given(fields, fields)
+def test_span_is_its_tuple(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> None:
+    sa, sb = Span(*a), Span(*b)
+    assert (sa.line, sa.column, sa.end_line, sa.end_column) == a
+    assert (sa < sb) == (a < b) and (sa == sb) == (a == b)
+    assert (hash(sa) == hash(sb)) or a != b
+    assert repr(sa) == f"Span({a[0]}, {a[1]}, {a[2]}, {a[3]})" == str(sa) == f"{sa}"
+    assert pickle.loads(pickle.dumps(sa)) == sa and copy.deepcopy(sa) == sa
+    assert type(copy.copy(sa)) is Span
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(0, 2**32 - 1), st.integers(0, 2**32 - 1))
+def test_the_fast_form_is_the_same_span(line: int, column: int, end_column: int) -> None:
+    fast = int.__new__(Span, Span.on_line(line) | column << COLUMN_SHIFT | end_column)
+    assert fast == Span(line, column, line, end_column) and type(fast) is Span
+
+
+def test_every_span_is_true_and_out_of_range_fields_are_refused() -> None:
+    assert Span(0, 0, 0, 0) and Span.at(3, 4, 0) == Span(3, 4, 3, 5)
+    with pytest.raises(ValueError):
+        Span(-1, 0, 0, 0)
+    with pytest.raises(ValueError):
+        Span(2**32, 0, 0, 0)
