@@ -73,17 +73,20 @@ class State:
         """The surviving node that `node` was folded into, and node2root (None = identity)."""
         start = node
         T: np.ndarray | None = None
+        hops = 0
+        shortcut, absorbed = self._shortcut, self.absorbed
         while True:
-            hop = self._shortcut.get(node)
+            hop = shortcut.get(node)
             if hop is None:
-                ab = self.absorbed.get(node)
+                ab = absorbed.get(node)
                 if ab is None:
                     break
                 hop = (ab.into, ab.node2into)
             node = hop[0]
             T = hop[1] if T is None else hop[1] @ T
-        if T is not None and start != node:
-            self._shortcut[start] = (node, T)
+            hops += 1
+        if hops > 1:  # one hop is already a shortcut or an absorption: the same answer next time
+            shortcut[start] = (node, T)  # type: ignore[assignment]
         return node, T
 
     def touch(self, link: Link) -> None:
