@@ -125,7 +125,7 @@ def build_network(model: Model) -> Network:
     add = stated.append
     cosets = _CosetCache()
     by_id = cosets.by_id
-    bodies = model.bodies
+    features = {name: body.features for name, body in model.bodies.items()}
     FIX_BODY = RelationKind.FIX_BODY
     # links that hold at the identity share one coset object (cosets are immutable values)
     ident = rel.identity_link()
@@ -141,7 +141,7 @@ def build_network(model: Model) -> Network:
         ra, rb = r.a, r.b
         assert ra is not None and rb is not None
         na, nb = node[(ra.body, r.situation)], node[(rb.body, r.situation)]
-        fa, fb = bodies[ra.body].features[ra.feature], bodies[rb.body].features[rb.feature]
+        fa, fb = features[ra.body][ra.feature], features[rb.body][rb.feature]
         hit = by_id.get((id(r.kind), id(fa.kind), id(fb.kind), id(fa.feature2body), id(fb.feature2body)))
         coset = hit[0] if hit is not None else cosets.get(r, fa, fb)
         if coset is None:

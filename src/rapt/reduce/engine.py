@@ -17,11 +17,11 @@ import numpy as np
 
 from rapt.algebra.tolerance import DEFAULT_TOL, Tolerance
 from rapt.diagnostics import Diagnostics
-from rapt.network.graph import Cell, Network
+from rapt.network.graph import Cell, Link, Network
 from rapt.reduce.chaining import chain_pass
 from rapt.reduce.conflicts import emit
 from rapt.reduce.merge import merge
-from rapt.reduce.solution import insert, new_link
+from rapt.reduce.solution import insert
 from rapt.reduce.state import Absorbed, Conflict, State
 
 
@@ -58,10 +58,12 @@ def reduce_network(
         if st.conflicts:
             break
         if sl.tie is None:
-            cell = Cell(sl.coset, sl.prov)
+            cell = Cell(sl.coset, sl.prov, [])
         else:
             cell = cells.setdefault(sl.tie, Cell(sl.coset, sl.prov))
-        insert(st, new_link(sl.a, sl.b, cell))
+        link = Link(sl.a, sl.b, cell)   # new_link, inlined: one per stated link
+        cell.links.append(link)
+        insert(st, link)
     # merges only after every stated link is in: a merge moves the links it finds
     rounds = 0
     while not st.conflicts:
