@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rapt.algebra import Coset
 from rapt.algebra import transforms as tf
 from rapt.algebra.tolerance import Tolerance
 from rapt.network.blocks import biconnected_blocks
@@ -96,6 +97,19 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
         sample[n] = placed.pose[n]
         span[n] = out[n].twists
     below_linear: set[int] = set()
+    # the words for a world coset depend only on its group's data (formatted to 6 digits,
+    # a zero of either sign as 0): equal data, as repeated parts give, are described once
+    words: dict[tuple[object, ...], str] = {}
+
+    def describe(wc: Coset) -> str:
+        g = wc.group
+        key = (id(g.kind), g._u, g._c, g.pitch)
+        text = words.get(key)
+        if text is None:
+            text = wc.describe()
+            if len(words) < 4096:
+                words[key] = text
+        return text
 
     def sample_of(n: int) -> np.ndarray:
         if n not in sample:
@@ -118,7 +132,7 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
         if wc is not None:
             basis = wc.group.basis()
             span[node] = basis
-            out[node] = Freedom(wc.dim, wc.describe(), basis)
+            out[node] = Freedom(wc.dim, describe(wc), basis)
             continue
         link = net.link(parent, node)
         assert link is not None
