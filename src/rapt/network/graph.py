@@ -22,6 +22,9 @@ from rapt.network.provenance import Provenance, Source
 WORLD = 0
 EYE = np.eye(4)
 EYE.setflags(write=False)
+# the adjacency of a node without links (a set, even empty, is 216 bytes): a node's own set
+# is made by its first link, and an absorbed node, which gets none again, goes back to this
+NO_LINKS: frozenset[int] = frozenset()
 
 
 @dataclass(eq=False, slots=True)
@@ -102,7 +105,7 @@ class StatedLink:
     tie: int | None = None
 
 
-@dataclass
+@dataclass(slots=True)
 class NodeInfo:
     body: str
     situation: int
@@ -113,21 +116,33 @@ class Network:
     nodes: list[NodeInfo] = field(default_factory=list)        # index = node id; 0 is WORLD
     node_of: dict[tuple[str, int], int] = field(default_factory=dict)
     links: dict[tuple[int, int], Link] = field(default_factory=dict)
-    adj: list[set[int]] = field(default_factory=list)
+    adj: list[set[int]] = field(default_factory=list)          # NO_LINKS until a node has a link
     non_coset: list[NonCoset] = field(default_factory=list)
     stated: list["StatedLink"] = field(default_factory=list)   # as built, before reduction
 
     def __post_init__(self) -> None:
         if not self.nodes:
             self.nodes.append(NodeInfo("$WORLD", -1))
-            self.adj.append(set())
+            self.adj.append(NO_LINKS)  # type: ignore[arg-type]
 
     def add_node(self, body: str, situation: int) -> int:
         n = len(self.nodes)
         self.nodes.append(NodeInfo(body, situation))
-        self.adj.append(set())
+        self.adj.append(NO_LINKS)  # type: ignore[arg-type]
         self.node_of[(body, situation)] = n
         return n
+
+    def connect(self, a: int, b: int) -> None:
+        """Enter b in a's adjacency and a in b's (making their sets on a first link)."""
+        adj = self.adj
+        s = adj[a]
+        if s is NO_LINKS:
+            s = adj[a] = set()
+        s.add(b)
+        s = adj[b]
+        if s is NO_LINKS:
+            s = adj[b] = set()
+        s.add(a)
 
     @staticmethod
     def key(a: int, b: int) -> tuple[int, int]:
@@ -140,8 +155,7 @@ class Network:
         k = self.key(link.a, link.b)
         assert k not in self.links, "put() on an occupied pair; use the solution rule"
         self.links[k] = link
-        self.adj[link.a].add(link.b)
-        self.adj[link.b].add(link.a)
+        self.connect(link.a, link.b)
 
     def remove(self, link: Link) -> None:
         del self.links[self.key(link.a, link.b)]

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rapt.network.graph import EYE, WORLD, Cell, Link
+from rapt.network.graph import EYE, NO_LINKS, WORLD, Cell, Link
 from rapt.network.provenance import Provenance
 from rapt.reduce.solution import insert, new_link
 from rapt.reduce.state import Absorbed, State
@@ -55,4 +55,6 @@ def merge(st: State, fix: Link) -> bool:
                 right = (moved.right if moved.right is not None else eye) @ back
                 link = new_link(c, survivor, moved.cell, moved.left, right)
         insert(st, link)
+    assert not adj[gone]
+    adj[gone] = NO_LINKS  # type: ignore[assignment]  # emptied above; an absorbed node gets no links
     return True

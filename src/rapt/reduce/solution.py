@@ -60,8 +60,7 @@ def insert(st: State, link: Link) -> None:
     old = net.links.get(key)
     if old is None:  # net.put, inlined (one call per stated link)
         net.links[key] = link
-        net.adj[a].add(b)
-        net.adj[b].add(a)
+        net.connect(a, b)
         st.touch(link)
         return
     _solve_pair(st, old, link)

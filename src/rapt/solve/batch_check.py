@@ -5,6 +5,7 @@ use the per-statement terms.
 """
 from __future__ import annotations
 
+from array import array
 from typing import Any
 
 import numpy as np
@@ -36,7 +37,7 @@ def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: n
     rels = model.relations
     n = len(rels)
     size = np.zeros(n)
-    # one pass: per (kind, other feature kind) the relation indices, the rows of their
+    # one pass: per (kind, other feature kind) the relation indices and the rows of their
     # poses in P_all and of their feature frames in F_all (frames of equal geometry are
     # shared arrays: each distinct one is stacked once); keys by id avoid Enum hashing
     groups: dict[object, tuple[Any, ...]] = {}
@@ -63,7 +64,7 @@ def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: n
             key = id(kind)
         g = groups.get(key)
         if g is None:
-            g = groups[key] = (kind, fb.kind if kind is AGAINST else None, [], [])
+            g = groups[key] = (kind, fb.kind if kind is AGAINST else None, array("q"), [])
         A, B = fa.feature2body, fb.feature2body
         ja = frame_row.get(id(A))
         if ja is None:
@@ -74,7 +75,7 @@ def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: n
             jb = frame_row[id(B)] = len(frames)
             frames.append(B)
         s = r.situation
-        g[2].append((i, pindex[(ra.body, s)], pindex[(rb.body, s)], ja, jb))  # type: ignore[union-attr]
+        g[2].extend((i, pindex[(ra.body, s)], pindex[(rb.body, s)], ja, jb))  # type: ignore[union-attr]
         g[3].append(fb.radius or 0.0)
     if fix_idx:
         P = P_all[np.array(fix_rows, dtype=np.intp)]
@@ -82,8 +83,7 @@ def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: n
                                    _rot_defect(np.broadcast_to(np.eye(3), (len(fix_idx), 3, 3)), P[:, :3, :3]))
     F_all = _stacked(frames) if frames else np.zeros((0, 4, 4))
     for kind, other, rows, rad in groups.values():
-        table = np.array(rows, dtype=np.intp)
-        del rows[:]
+        table = np.frombuffer(rows, dtype=np.int64).reshape(-1, 5)  # the rows as they are, no copy
         radii = np.array(rad)
         # in chunks: the gathered poses and frames of a whole group would set the peak
         # memory of the solve; each row is computed on its own, so chunks change nothing

@@ -13,7 +13,7 @@ class Method(Enum):
     UNRESOLVED = "unresolved"  # neither could place it (residue); pose is only a guess
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Placement:
     body: str
     situation: int
@@ -24,13 +24,24 @@ class Placement:
     twists: np.ndarray | None = None  # (dof x 6) world twists (v, w) of the motions left, if known
 
 
+# the slots' own setters: they bypass the frozen __setattr__, as the generated __init__ does
+_SET = tuple(Placement.__dict__[f].__set__ for f in ("body", "situation", "pose", "dof", "freedom", "method",
+                                                      "twists"))
+
+
 def make_placement(body: str, situation: int, pose: np.ndarray, dof: int, freedom: str, method: Method,
                    twists: np.ndarray | None = None) -> Placement:
-    """Placement(...), for the per-body loop: a frozen dataclass's generated __init__ costs
-    more than filling its __dict__ directly (the fields are the same)."""
+    """Placement(...), for the per-body loop: the frozen dataclass's generated __init__ costs
+    more than setting its slots directly (the fields are the same)."""
     p = object.__new__(Placement)
-    p.__dict__.update(body=body, situation=situation, pose=pose, dof=dof, freedom=freedom, method=method,
-                      twists=twists)
+    s0, s1, s2, s3, s4, s5, s6 = _SET
+    s0(p, body)
+    s1(p, situation)
+    s2(p, pose)
+    s3(p, dof)
+    s4(p, freedom)
+    s5(p, method)
+    s6(p, twists)
     return p
 
 
