@@ -23,7 +23,7 @@ from rapt.diagnostics.core import COLUMN_SHIFT
 from rapt.diagnostics.suggest import did_you_mean
 from rapt.model import frames
 from rapt.model.kinds import RELATION_SPECS, ActionKind, FeatureKind, RelationKind
-from rapt.model.model import Action, Body, Feature, FeatureRef, Model, Relation, Situation
+from rapt.model.model import Action, Body, Feature, FeatureRef, FeatureTable, Model, Relation, Situation
 from rapt.syntax import ast as A
 
 _DIRECTION_NAME = {
@@ -68,9 +68,10 @@ class ModelBuilder:
         # (point, direction, refdir) -> the read-only frame, shared by features of equal
         # geometry (an assembly repeats its parts); cleared when it grows past _FRAMES_KEPT.
         self.frames: dict[tuple[object, ...], np.ndarray] = {}
-        # the shapes of a block's lines -> its features' (name, kind, frame, radius, name
-        # columns), for blocks built without a diagnostic; cleared past _BLOCKS_KEPT
-        self.blocks: dict[tuple[A.LineShape, ...], tuple[_MadeFeature, ...]] = {}
+        # the shapes of a block's lines -> its features' index (name -> position) and their
+        # (name, kind, frame, radius, name columns), for blocks built without a diagnostic;
+        # cleared past _BLOCKS_KEPT
+        self.blocks: dict[tuple[A.LineShape, ...], tuple[dict[str, int], tuple[_MadeFeature, ...]]] = {}
 
     # --- taking statements -------------------------------------------------------
     def take(self, s: A.Statement) -> None:
@@ -188,19 +189,20 @@ class ModelBuilder:
             return self.checked_body(decl)
         made = self.blocks.get(shapes)
         if made is not None:
+            index, template = made
             name = decl.name.text
-            features = {}
-            for (fname, kind, T, radius, columns), line in zip(made, decl.features.lines):
-                features[fname] = Feature(fname, kind, name, T, radius, _new(Span, Span.on_line(line) | columns))
-            return Body(name, features, decl.name.span)
+            features = tuple(Feature(fname, kind, name, T, radius, _new(Span, Span.on_line(line) | columns))
+                             for (fname, kind, T, radius, columns), line in zip(template, decl.features.lines))
+            return Body(name, FeatureTable(index, features), decl.name.span)
         reported = len(self.diags.items)
         body = self.checked_body(decl)
         if len(self.diags.items) == reported and len(body.features) == len(shapes):
             if len(self.blocks) >= _BLOCKS_KEPT:
                 self.blocks.clear()
-            self.blocks[shapes] = tuple((f.name, f.kind, f.feature2body, f.radius,
-                                         f.span.column << COLUMN_SHIFT | f.span.end_column)
-                                        for f in body.features.values())
+            self.blocks[shapes] = ({f: i for i, f in enumerate(body.features)},
+                                   tuple((f.name, f.kind, f.feature2body, f.radius,
+                                          f.span.column << COLUMN_SHIFT | f.span.end_column)
+                                         for f in body.features.values()))
         return body
 
     def checked_body(self, decl: A.BodyDecl) -> Body:

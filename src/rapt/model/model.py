@@ -10,6 +10,7 @@ equal geometry share one read-only `feature2body` array.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any, Iterator, Mapping
 
 import numpy as np
 
@@ -27,10 +28,44 @@ class Feature:
     span: Span
 
 
+class FeatureTable(Mapping[str, Feature]):
+    """A body's features by name, in declaration order: a read-only mapping that keeps
+    only a tuple of the features and an `index` (name -> position) shared by every body
+    made from the same block (a dict per body would be several times bigger)."""
+
+    __slots__ = ("_index", "_features")
+
+    def __init__(self, index: dict[str, int], features: tuple[Feature, ...]) -> None:
+        self._index = index
+        self._features = features
+
+    def __getitem__(self, name: str) -> Feature:
+        return self._features[self._index[name]]
+
+    def get(self, name: str, default: Any = None) -> Any:
+        i = self._index.get(name)
+        return default if i is None else self._features[i]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._index
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._index)
+
+    def __len__(self) -> int:
+        return len(self._features)
+
+    def values(self) -> tuple[Feature, ...]:  # type: ignore[override]
+        return self._features
+
+    def __repr__(self) -> str:
+        return f"FeatureTable({dict(self)!r})"
+
+
 @dataclass(eq=False, slots=True)
 class Body:
     name: str
-    features: dict[str, Feature]  # in declaration order
+    features: Mapping[str, Feature]  # by name, in declaration order (a dict or a FeatureTable)
     span: Span
 
 
