@@ -100,6 +100,7 @@ def near_lines(draw: st.DrawFn) -> str:
 @example(["B = BODY/", "F = FACE/ 0, 0, 0, 0, 0, -1", "FIX / B", "TERBOD", "TERBOD"])
 @example(["F = FACE/ 0, 0, 0, 0, 0, -1", "B = BODY/", "B = BODY/", "AGAINST / BOT OF B1, TOP OF B0"])
 @example(["B = BODY/ $", "F = FACE/ 0, 0, 0, 0, 0, -1", "\ufeff $", "TERBOD"])
+@example(["$", "TERBOD"])   # an empty continued line, then a fast-path line: no dangling '$'
 def test_near_miss_lines(lines: list[str]) -> None:
     assert_same("\n".join(lines) + "\n")
 

@@ -116,6 +116,7 @@ def statements(source: str, diags: Diagnostics,
         if fast is not None and "$" not in raw and not tokens and not pieces and not bad:
             done = fast(raw, number)  # no comment, no continuation: the common line
             if done is not None:
+                continued = False
                 yield done
                 continue
         cut = raw.find("$$")
