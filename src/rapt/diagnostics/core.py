@@ -25,9 +25,9 @@ class Span(int):
     __slots__ = ()
 
     def __new__(cls, line: int, column: int, end_line: int, end_column: int) -> "Span":
-        for v in (line, column, end_line, end_column):
-            if not 0 <= v <= _MASK:
-                raise ValueError(f"span field {v} out of range")
+        every = line | column | end_line | end_column   # negative if one is, >= 2**_FIELD if one is
+        if every < 0 or every >> _FIELD:
+            raise ValueError(f"span field out of range: {(line, column, end_line, end_column)}")
         return int.__new__(cls, (((line << _FIELD | column) << _FIELD | end_line) << _FIELD) | end_column)
 
     @staticmethod

@@ -451,7 +451,7 @@ class _TerbodLine:
         self.cols = cols
 
     def at(self, line: int) -> _Terbod:
-        return _Terbod(Span(line, self.cols[0], line, self.cols[1]))
+        return _Terbod(_new(Span, Span.on_line(line) | self.cols[0] << COLUMN_SHIFT | self.cols[1]))
 
 
 def _feature_line(content: str) -> _FeatureLine | None:
@@ -527,8 +527,9 @@ class _FastLines:
             if name in RESERVED:
                 return None
             s1, e1 = m.span(1)
-            span = Span(line, s1 + 1, line, m.end(m.lastindex) + 1)  # type: ignore[arg-type]
-            return _BodyHeader(A.Name(name, Span(line, s1 + 1, line, e1 + 1)), span, content.strip())
+            at = Span.on_line(line) + (1 << COLUMN_SHIFT) + 1   # 0-based regs: +1 to both columns
+            span = _new(Span, at + (s1 << COLUMN_SHIFT | m.end(m.lastindex)))  # type: ignore[arg-type]
+            return _BodyHeader(A.Name(name, _new(Span, at + (s1 << COLUMN_SHIFT | e1))), span, content.strip())
         m = _FIX_BODY_RE.match(content)
         if m is not None:
             name = m.group(2).upper()
