@@ -5,6 +5,7 @@ Exit status: 0 clean/solved, 1 errors in the input, 2 usage or internal failure.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from typing import Sequence, TextIO
 
@@ -111,4 +112,12 @@ def _solve(args: argparse.Namespace, source: str, out: TextIO, err: TextIO) -> i
 
 
 def entry() -> None:
-    sys.exit(main())
+    """The console script: main(), then out without tearing the heap down object by object
+    (after a large solve that took a second or more; the process ends anyway)."""
+    code = main()
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except OSError:  # a closed pipe: nothing more can be said
+        code = code or 2
+    os._exit(code)
