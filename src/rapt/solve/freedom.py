@@ -82,7 +82,13 @@ def _linearised_part(net: Network, placed: Placed) -> set[int]:
 
 
 def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float, seed: int = 1) -> dict[int, Freedom]:
-    rng = np.random.default_rng(seed)
+    rngs: list[np.random.Generator] = []   # made on first use: most programs never draw
+
+    def uniform(n: int) -> np.ndarray:
+        if not rngs:
+            rngs.append(np.random.default_rng(seed))
+        return rngs[0].uniform(-1.0, 1.0, n)
+
     out: dict[int, Freedom] = {}
     linear: set[int] = set()
     if _world_has_cycles(net, placed):
@@ -115,7 +121,7 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
         if n not in sample:
             w = placed.world_coset.get(n)
             assert w is not None  # nodes without a coset get their sample when placed
-            sample[n] = w.element(rng.uniform(-1.0, 1.0, w.dim))
+            sample[n] = w.element(uniform(w.dim))
         return sample[n]
 
     for node in placed.pose:
@@ -139,7 +145,7 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
         local = link.coset_from(parent)
         # not one coset: generic rank of the product at a random point
         Sx = sample_of(parent)
-        h = local.group.element(rng.uniform(-1.0, 1.0, local.dim))
+        h = local.group.element(uniform(local.dim))
         added = (tf.adjoint(Sx @ h) @ local.group.basis().T).T if local.dim else np.zeros((0, 6))
         basis = _orth(np.vstack([span[parent], added]), scale)
         sample[node] = Sx @ h @ local.rep
