@@ -62,10 +62,13 @@ def main(argv: Sequence[str] | None = None, *, stdout: TextIO | None = None, std
     except OSError as exc:
         err.write(f"rapt: error: cannot read {args.file}: {exc.strerror or exc}\n")
         return 2
+    from rapt.pipeline import no_cyclic_gc
+
     try:
-        if args.command == "check":
-            return _check(args, source, out, err)
-        return _solve(args, source, out, err)
+        with no_cyclic_gc():  # writing 100000 bodies out is slow with full passes over the heap
+            if args.command == "check":
+                return _check(args, source, out, err)
+            return _solve(args, source, out, err)
     except Exception as exc:  # noqa: BLE001 - the one place that turns bugs into exit 2
         err.write(f"rapt: internal error: {type(exc).__name__}: {exc}\n")
         return 2

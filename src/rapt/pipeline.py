@@ -51,7 +51,7 @@ class Solved:
 
 
 @contextmanager
-def _no_cyclic_gc():  # type: ignore[no-untyped-def]
+def no_cyclic_gc():  # type: ignore[no-untyped-def]
     """The stages build many small objects and few cycles: without this the cyclic
     collector's full passes, each over the whole growing heap, make large programs
     superlinear. The previous state is restored afterwards."""
@@ -70,7 +70,7 @@ def check_source(source: str, filename: str = "<input>", keep_tree: bool = True)
     With `keep_tree` False the model is built while the parser reads, each statement's
     nodes dropped once taken (`program` is then None): the same model and diagnostics
     for much less memory on a large program."""
-    with _no_cyclic_gc():
+    with no_cyclic_gc():
         return _check_source(source, filename, keep_tree)
 
 
@@ -147,7 +147,7 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
 
 
 def solve_source(source: str, filename: str = "<input>", options: SolveOptions | None = None) -> Solved:
-    with _no_cyclic_gc():
+    with no_cyclic_gc():
         return _solve_source(source, filename, options)
 
 
