@@ -412,17 +412,16 @@ _Columns = tuple[_Cols, _Cols, "_Cols | None", "_Cols | None", _Cols]
 class _FeatureLine:
     """A feature line's content parsed once: its node is made for any line number.
 
-    Columns are 1-based, end exclusive: `cols` holds (start, end) of the name, the
-    point, the direction and the radius (None where absent) and of the statement."""
+    `cols` gives the 1-based columns (start, end exclusive) of the name, the point, the
+    direction and the radius (None where absent) and of the statement; they are kept as
+    the column bits of each span (0 where absent, see Span.on_line)."""
 
-    __slots__ = ("kind", "name", "values", "cols", "bits", "text")
+    __slots__ = ("kind", "name", "values", "bits", "text")
 
     def __init__(self, kind: FeatureKind, name: str, values: list[float], cols: _Columns, text: str) -> None:
         self.kind = kind
         self.name = name
         self.values = values
-        self.cols = cols
-        # the column bits of each span (0 where absent)
         self.bits = tuple(0 if c is None else (c[0] << COLUMN_SHIFT) | c[1] for c in cols)
         self.text = text
 
