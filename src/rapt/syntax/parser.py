@@ -405,6 +405,12 @@ def _head(node: A.RelationStmt) -> tuple[str, Span]:
 # The fast path makes five or more spans per line: int.__new__(Span, line bits | column
 # bits) (see Span.on_line) is the same Span without Span()'s Python-level checks.
 _new = int.__new__
+def _regs_on(line: int) -> int:
+    """Line bits for spans from a match's 0-based (start, end): with them,
+    ``_new(Span, _regs_on(n) + (start << COLUMN_SHIFT | end))`` is Span(n, start + 1, n, end + 1)."""
+    return Span.on_line(line) + (1 << COLUMN_SHIFT) + 1
+
+
 _Cols = tuple[int, int]
 _Columns = tuple[_Cols, _Cols, "_Cols | None", "_Cols | None", _Cols]
 
@@ -526,7 +532,7 @@ class _FastLines:
             if name in RESERVED:
                 return None
             s1, e1 = m.span(1)
-            at = Span.on_line(line) + (1 << COLUMN_SHIFT) + 1   # 0-based regs: +1 to both columns
+            at = _regs_on(line)
             span = _new(Span, at + (s1 << COLUMN_SHIFT | m.end(m.lastindex)))  # type: ignore[arg-type]
             return _BodyHeader(A.Name(name, _new(Span, at + (s1 << COLUMN_SHIFT | e1))), span, content.strip())
         m = _FIX_BODY_RE.match(content)
@@ -550,7 +556,7 @@ def _relation(m: re.Match[str], content: str, line: int) -> A.RelationStmt | Non
     if f1 in RESERVED or b1 in RESERVED or f2 in RESERVED or b2 in RESERVED:
         return None
     (_, _), (hs, _), (s2, e2), _, (s4, e4), (s5, e5), _, (s7, e7) = m.regs
-    at = Span.on_line(line) + (1 << COLUMN_SHIFT) + 1   # the regs are 0-based: +1 to both columns
+    at = _regs_on(line)
     a = A.FeatureRef(A.Name(f1, _new(Span, at + (s2 << COLUMN_SHIFT | e2))),
                      A.Name(b1, _new(Span, at + (s4 << COLUMN_SHIFT | e4))), _new(Span, at + (s2 << COLUMN_SHIFT | e4)))
     b = A.FeatureRef(A.Name(f2, _new(Span, at + (s5 << COLUMN_SHIFT | e5))),
