@@ -7,7 +7,13 @@ import math
 import re
 from pathlib import Path
 
-from rapt.export.json_format import _emit, to_dict, to_json_text
+import pytest
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rapt.export import json_format
+from rapt.export.json_format import _emit, pose_row, to_dict, to_json_text
 from rapt.pipeline import solve_source
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -41,3 +47,26 @@ def test_plain_values_and_nesting() -> None:
     assert emitted(value) == reference(value)
     nan = emitted([math.nan])
     assert nan == "[NaN]" and math.isnan(json.loads(nan)[0])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.one_of(st.floats(allow_nan=False), st.integers(-10**12, 10**12).map(float),
+                          st.sampled_from([0.0, -0.0, 1.0, -1.0, 5e-13, -5e-13, 2.0 ** 53])), min_size=1, max_size=4))
+def test_pose_row_rounds_as_round_does(row: list[float]) -> None:
+    # the shortcut for whole numbers must agree with round(v, 12) bit for bit (and -0.0 -> 0.0)
+    plain = [0.0 if (r := round(v, 12)) == 0 else r for v in row]
+    assert [repr(v) for v in pose_row(row)] == [repr(v) for v in plain]
+
+
+def test_workloads_write_the_same_text_as_the_plain_emitter(monkeypatch: pytest.MonkeyPatch) -> None:
+    # the pose-row and string memos fill up (a small bound here) and stop growing; the text must not change
+    import sys
+
+    monkeypatch.setattr(json_format, "_ROWS_KEPT", 7)
+
+    sys.path.insert(0, str(ROOT / "bench"))
+    import workloads
+
+    for name, n in (("stack-free", 300), ("tree", 300), ("grid", 300)):
+        solved = solve_source(workloads.make(name, n).source(), f"{name}.rapt")
+        assert to_json_text(solved) == emitted(to_dict(solved)), name

@@ -15,15 +15,23 @@ if TYPE_CHECKING:
     from rapt.pipeline import Solved
 
 
+def pose_row(row: list[float]) -> list[float]:
+    """One row of a pose, each entry rounded to 12 decimals (and -0.0 written 0.0).
+
+    A whole number is its own rounding: the test for one is much cheaper than round()."""
+    return [(v or 0.0) if v.is_integer() else (0.0 if (r := round(v, 12)) == 0 else r) for v in row]
+
+
 def pose_list(P: np.ndarray) -> list[list[float]]:
-    """The pose's rows, each entry rounded to 12 decimals (and -0.0 written 0.0)."""
-    return [[0.0 if (r := round(v, 12)) == 0 else r for v in row] for row in P.tolist()]
+    """The pose's rows, as `pose_row` writes each."""
+    return [pose_row(row) for row in P.tolist()]
 
 
-def to_dict(solved: "Solved") -> dict[str, Any]:
+def to_dict(solved: "Solved", *, situations: bool = True) -> dict[str, Any]:
+    """The output as plain values; with `situations` False that list is left empty."""
     sol = solved.solution
-    situations: list[dict[str, Any]] = []
-    if sol is not None and not solved.diagnostics.has_errors:
+    situations_out: list[dict[str, Any]] = []
+    if situations and sol is not None and not solved.diagnostics.has_errors:
         for s in sol.situations:
             bodies = {}
             for name, p in s.bodies.items():
@@ -33,9 +41,9 @@ def to_dict(solved: "Solved") -> dict[str, Any]:
                     "freedom": p.freedom,
                     "method": p.method.value,
                 }
-            situations.append({"index": s.index, "name": s.name, "bodies": bodies})
+            situations_out.append({"index": s.index, "name": s.name, "bodies": bodies})
     out: dict[str, Any] = {
-        "situations": situations,
+        "situations": situations_out,
         "diagnostics": [d.to_json() for d in solved.diagnostics.sorted()],
         "timing": {k: solved.timing.get(k, 0.0) for k in ("parse_s", "check_s", "solve_s", "total_s")},
     }
@@ -49,10 +57,68 @@ def to_dict(solved: "Solved") -> dict[str, Any]:
 def to_json_text(solved: "Solved") -> str:
     """Indented by one space a level, every list of plain values (a pose row, say) on one
     line. Written here rather than by json.dumps(indent=...), whose indenting encoder is
-    pure Python: on 100000 bodies that took longer than the solve."""
-    out: list[str] = []
-    _emit(to_dict(solved), 0, out)
+    pure Python: on 100000 bodies that took longer than the solve.
+
+    The same text as `_emit(to_dict(solved))` (tested), but the situations, nearly all of
+    the output, are written straight from the placements: no dictionary per body, and a
+    pose row that occurs again (an axis row of a rotation, the last row) is formatted once."""
+    rest = to_dict(solved, situations=False)
+    del rest["situations"]
+    out: list[str] = ['{\n "situations": ']
+    _situations(solved, out)
+    for key, item in rest.items():
+        out.append(",\n " + _encode_str(key) + ": ")
+        _emit(item, 1, out)
+    out.append("\n}")
     return "".join(out)
+
+
+_ROWS_KEPT = 4096  # formatted rows and strings remembered for reuse: a bound on each memo
+
+
+def _situations(solved: "Solved", out: list[str]) -> None:
+    """The "situations" list at level 1, as `_emit` writes what `to_dict` gives."""
+    sol = solved.solution
+    if sol is None or solved.diagnostics.has_errors or not sol.situations:
+        out.append("[]")
+        return
+    rows: dict[tuple[float, ...], str] = {}
+    texts: dict[str, str] = {}  # freedom or method -> its JSON string
+    put = out.append
+    for k, s in enumerate(sol.situations):
+        put("[\n  {" if k == 0 else ",\n  {")
+        put(f"\n   \"index\": {_scalar(s.index)},\n   \"name\": {_scalar(s.name)},\n   \"bodies\": ")
+        if not s.bodies:
+            put("{}\n  }")
+            continue
+        sep = "{\n    "
+        for name, p in s.bodies.items():
+            r0, r1, r2, r3 = (_row(row, rows) for row in p.pose.tolist())
+            freedom = texts.get(p.freedom)
+            if freedom is None:
+                freedom = _encode_str(p.freedom)
+                if len(texts) < _ROWS_KEPT:
+                    texts[p.freedom] = freedom
+            method = texts.get(p.method.value)
+            if method is None:
+                method = texts[p.method.value] = _encode_str(p.method.value)
+            put(f"{sep}{_encode_str(name)}: {{\n     \"dof\": {p.dof!r},\n     \"pose\": [\n      {r0},\n      {r1},"
+                f"\n      {r2},\n      {r3}\n     ],\n     \"freedom\": {freedom},\n     \"method\": {method}\n    }}")
+            sep = ",\n    "
+        put("\n   }\n  }")
+    put("\n ]")
+
+
+def _row(row: list[float], memo: dict[tuple[float, ...], str]) -> str:
+    """A pose row's text, remembered by value (the memo's size is bounded)."""
+    key = tuple(row)
+    text = memo.get(key)
+    if text is None:
+        text = _flat(pose_row(row))
+        assert text is not None
+        if len(memo) < _ROWS_KEPT:
+            memo[key] = text
+    return text
 
 
 _encode_str = json.encoder.encode_basestring_ascii  # type: ignore[attr-defined]
