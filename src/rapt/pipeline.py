@@ -99,7 +99,7 @@ def _check_streaming(diags: Diagnostics, t0: float) -> Checked:
     builder = ModelBuilder(model_diags)
     building = True
     spent = 0.0
-    for statement in StatementReader(diags.source, diags):
+    for statement in StatementReader(diags.source, diags, compact=True):
         if building:
             if diags.items and diags.has_errors:
                 building = False

@@ -92,6 +92,39 @@ def test_errors_are_the_same_streamed() -> None:
     assert_same_check("N = VECTOR/ 0, 0, 0\n" + BODY_B + "P = POINT/ 1, 2, 3\n")        # zero vector by name
 
 
+def test_relation_lines_with_problems_are_reported_the_same_streamed() -> None:
+    # the streamed build takes one-line relations by name (A.RelationLine) and makes their
+    # nodes only to report: each problem must still be found, at the same place
+    head = BODY_A + GEOMETRY + BODY_B + "FIX / A\n"
+    for line in ("FITS / SHAFT OF B, HOLE OF AA",          # unknown body, second place
+                 "FITS / SHAFTT OF B, HOLE OF A",          # unknown feature, first place
+                 "FITS / SHAFT OF B, TOP OF A",            # a shaft does not fit a face
+                 "AGAINST / BOT OF A, TOP OF A",           # unknown feature BOT of A
+                 "AGAINST / TOP OF A, TOP OF A",           # one body twice
+                 "fits / shaft of b, hole of a",           # lower case: the same relation
+                 "FITS / SHAFT OF B , HOLE OF A   "):       # spacing
+        assert_same_check(head + line + "\n")
+        assert_same_check(line + "\n" + head)            # waits for the bodies, then the same
+    radius = BODY_A.replace("0, 0, 1, 5", "0, 0, 1, 6")
+    assert_same_check(radius + GEOMETRY + BODY_B + "FITS / SHAFT OF B, HOLE OF A\n")
+
+
+def test_a_relation_line_is_its_relation_statement() -> None:
+    from rapt.diagnostics import Diagnostics
+    from rapt.syntax import ast as A
+    from rapt.syntax.parser import StatementReader
+
+    source = BODY_A + GEOMETRY + BODY_B + "AGAINST / BOT OF B, TOP OF A  $$ a comment\n  fits/shaft of b,hole of a\n"
+    plain = list(StatementReader(source, Diagnostics()))
+    compact = list(StatementReader(source, Diagnostics(), compact=True))
+    assert not any(isinstance(s, A.RelationLine) for s in plain)
+    lines_ = [s for s in compact if isinstance(s, A.RelationLine)]
+    assert len(lines_) == 2
+    assert [s.parsed() if isinstance(s, A.RelationLine) else s for s in compact] == plain
+    for line in lines_:
+        assert (line.a, line.b, line.body) == (line.parsed().a, line.parsed().b, None)
+
+
 @settings(max_examples=200, deadline=None)
 @given(st.text(alphabet="ab\r\n\x0b\x0c\x1c\x85\u2028 $", max_size=60), st.integers(1, 8))
 def test_lines_split_as_splitlines(text: str, chunk: int) -> None:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 import json.encoder
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
@@ -168,7 +168,7 @@ def _emit(v: object, level: int, out: list[str]) -> None:
         out.append(_scalar(v))
 
 
-def _flat(v: list[object] | tuple[object, ...]) -> str | None:
+def _flat(v: Sequence[object]) -> str | None:
     """A list of plain values on one line; None if it holds a list or a dict."""
     parts = []
     for x in v:

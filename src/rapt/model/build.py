@@ -60,7 +60,7 @@ class ModelBuilder:
         self.bodies: dict[str, Body] = {}     # built, by name (the first declaration of each)
         self.body_order: list[str] = []       # body names in declaration order
         self.waiting_bodies: list[tuple[A.BodyDecl, bool]] = []
-        self.waiting: list[A.Statement] = []  # relations, actions, SITU waiting for a body
+        self.waiting: list[A.Statement | A.RelationLine] = []  # relations, actions, SITU waiting for a body
         self.situation = 0
         self.situ_names: dict[int, tuple[str, Span, Span]] = {}  # index -> (name, SITU span, name span)
         self.held: dict[tuple[str, str], Span] = {}   # (holder, part) -> GRASP span
@@ -74,8 +74,15 @@ class ModelBuilder:
         self.blocks: dict[tuple[A.LineShape, ...], tuple[dict[str, int], tuple[_MadeFeature, ...]]] = {}
 
     # --- taking statements -------------------------------------------------------
-    def take(self, s: A.Statement) -> None:
-        if isinstance(s, A.BodyDecl):
+    def take(self, s: A.Statement | A.RelationLine) -> None:
+        if type(s) is A.RelationLine:  # the common case first: a one-line relation
+            if self.waiting or not self.ready(s):
+                self.waiting.append(s)
+            else:
+                r = self.relation(s, self.situation)
+                if r is not None:
+                    self.model.relations.append(r)
+        elif isinstance(s, A.BodyDecl):
             unique = self.declare(s.name, "body")
             if unique:
                 self.body_order.append(s.name.text)
@@ -143,9 +150,11 @@ class ModelBuilder:
             v = d.value
         return True
 
-    def ready(self, s: A.Statement) -> bool:
+    def ready(self, s: A.Statement | A.RelationLine) -> bool:
         """True if every body `s` names is built."""
         built = self.bodies
+        if type(s) is A.RelationLine:
+            return s.body_a in built and s.body_b in built
         if isinstance(s, A.RelationStmt):
             if s.body is not None:
                 return s.body.text in built
@@ -297,9 +306,9 @@ class ModelBuilder:
         return f
 
     # --- statements --------------------------------------------------------------
-    def statement(self, s: A.Statement) -> None:
+    def statement(self, s: A.Statement | A.RelationLine) -> None:
         """A relation, action or SITU, in source order, all its bodies known or never to be."""
-        if isinstance(s, A.RelationStmt):
+        if isinstance(s, (A.RelationStmt, A.RelationLine)):
             r = self.relation(s, self.situation)
             if r is not None:
                 self.model.relations.append(r)
@@ -338,16 +347,21 @@ class ModelBuilder:
                 return
         names[situation] = (s.name.text, s.span, s.name.span)
 
-    def relation(self, s: A.RelationStmt, situation: int) -> Relation | None:
-        if s.kind is RelationKind.FIX_BODY:
+    def relation(self, s: A.RelationStmt | A.RelationLine, situation: int) -> Relation | None:
+        fa = fb = None
+        if type(s) is A.RelationLine:  # by name; its nodes are made only to report a problem
+            ba, bb = self.bodies.get(s.body_a), self.bodies.get(s.body_b)
+            if ba is not None and bb is not None:
+                fa, fb = ba.features.get(s.feature_a), bb.features.get(s.feature_b)
+        elif s.kind is RelationKind.FIX_BODY:
             assert s.body is not None
             if self.body_ref(s.body) is None:
                 return None
             return Relation(s.kind, situation, None, None, s.body.text, s.span, s.text)
-        assert s.a is not None and s.b is not None
-        fa, fb = self.feature_ref(s.a), self.feature_ref(s.b)
         if fa is None or fb is None:
-            return None
+            fa, fb = self.feature_ref(s.a), self.feature_ref(s.b)  # type: ignore[arg-type]
+            if fa is None or fb is None:
+                return None
         spec = RELATION_SPECS[s.kind]
         bad = False
         if not spec.accepts(fa.kind, fb.kind):
@@ -355,6 +369,7 @@ class ModelBuilder:
                              kind2=fb.kind.value, hint=f" ({spec.hint})")
             bad = True
         if fa.body == fb.body:
+            assert s.b is not None
             self.diags.error(Code.SAME_BODY, s.b.span, relation=s.kind.value, body=fa.body)
             bad = True
         if not bad and s.kind is RelationKind.FITS:

@@ -24,6 +24,7 @@ from enum import Enum
 from typing import Iterable, Iterator, Protocol, Sequence, Union, overload
 
 from rapt.diagnostics import Span
+from rapt.diagnostics.core import COLUMN_SHIFT
 from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
 
 NO_SPAN = Span(0, 0, 0, 0)
@@ -186,6 +187,49 @@ class RelationStmt:
     body: Name | None
     span: Span
     text: str
+
+
+class RelationLine:
+    """A relation on a line of its own, `KIND / F OF B, F OF B`, as the parser's fast path
+    reads it: the four names, the statement's span and text, and the columns of the names.
+    `parsed()` is its RelationStmt, and `a` and `b` are made when read. The model builder
+    reads only the names unless it has a problem to report, so a large program's
+    relations need never become trees (`StatementReader(compact=True)`)."""
+
+    __slots__ = ("kind", "feature_a", "body_a", "feature_b", "body_b", "span", "text", "_at", "_cols")
+    body: None = None  # as RelationStmt's: set only for FIX_BODY, which never comes this way
+
+    def __init__(self, kind: RelationKind, names: tuple[str, str, str, str], span: Span, text: str,
+                 at: int, cols: tuple[int, ...]) -> None:
+        self.kind = kind
+        self.feature_a, self.body_a, self.feature_b, self.body_b = names
+        self.span = span
+        self.text = text
+        self._at = at      # the line bits (see Span.on_line), plus 1 on both columns
+        self._cols = cols  # 0-based (start, end) of feature a, body a, feature b, body b
+
+    def _ref(self, feature: str, body: str, fs: int, fe: int, bs: int, be: int) -> FeatureRef:
+        at = self._at
+        return FeatureRef(Name(feature, _new_span(Span, at + (fs << COLUMN_SHIFT | fe))),
+                          Name(body, _new_span(Span, at + (bs << COLUMN_SHIFT | be))),
+                          _new_span(Span, at + (fs << COLUMN_SHIFT | be)))
+
+    @property
+    def a(self) -> FeatureRef:
+        return self._ref(self.feature_a, self.body_a, *self._cols[:4])
+
+    @property
+    def b(self) -> FeatureRef:
+        return self._ref(self.feature_b, self.body_b, *self._cols[4:])
+
+    def parsed(self) -> RelationStmt:
+        return RelationStmt(self.kind, self.a, self.b, None, self.span, self.text)
+
+    def __repr__(self) -> str:
+        return f"RelationLine({self.parsed()!r})"
+
+
+_new_span = int.__new__
 
 
 @dataclass(slots=True, unsafe_hash=True)

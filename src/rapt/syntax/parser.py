@@ -395,7 +395,7 @@ class _Terbod:
         self.span = span
 
 
-def _head(node: A.RelationStmt) -> tuple[str, Span]:
+def _head(node: A.RelationStmt | A.RelationLine) -> tuple[str, Span]:
     """The head word of a relation and its span (a single-line statement's first token)."""
     word = "FIX" if node.kind is RelationKind.FIX_BODY else node.kind.value
     span = node.span
@@ -492,7 +492,7 @@ def _feature_line(content: str) -> _FeatureLine | None:
     return _FeatureLine(kind, name, values, cols, content.strip())
 
 
-_FastStatement = Union[tuple[_FeatureLine, int], A.RelationStmt, _BodyHeader, _Terbod]
+_FastStatement = Union[tuple[_FeatureLine, int], A.RelationLine, A.RelationStmt, _BodyHeader, _Terbod]
 
 
 class _FastLines:
@@ -549,7 +549,7 @@ class _FastLines:
         return None
 
 
-def _relation(m: re.Match[str], content: str, line: int) -> A.RelationStmt | None:
+def _relation(m: re.Match[str], content: str, line: int) -> A.RelationLine | None:
     """`KIND / F OF B, F OF B`, matched by _RELATION_RE."""
     g = m.group
     f1, b1, f2, b2 = g(2).upper(), g(4).upper(), g(5).upper(), g(7).upper()
@@ -557,18 +557,14 @@ def _relation(m: re.Match[str], content: str, line: int) -> A.RelationStmt | Non
         return None
     (_, _), (hs, _), (s2, e2), _, (s4, e4), (s5, e5), _, (s7, e7) = m.regs
     at = _regs_on(line)
-    a = A.FeatureRef(A.Name(f1, _new(Span, at + (s2 << COLUMN_SHIFT | e2))),
-                     A.Name(b1, _new(Span, at + (s4 << COLUMN_SHIFT | e4))), _new(Span, at + (s2 << COLUMN_SHIFT | e4)))
-    b = A.FeatureRef(A.Name(f2, _new(Span, at + (s5 << COLUMN_SHIFT | e5))),
-                     A.Name(b2, _new(Span, at + (s7 << COLUMN_SHIFT | e7))), _new(Span, at + (s5 << COLUMN_SHIFT | e7)))
-    span = _new(Span, at + (hs << COLUMN_SHIFT | e7))
-    text = content.strip()
-    return A.RelationStmt(RELATION_HEADS[g(1).upper()], a, b, None, span, text)
+    return A.RelationLine(RELATION_HEADS[g(1).upper()], (f1, b1, f2, b2), _new(Span, at + (hs << COLUMN_SHIFT | e7)),
+                          content.strip(), at, (s2, e2, s4, e4, s5, e5, s7, e7))
 
 
-def _fast_line(content: str, line: int) -> _FastStatement | None:
-    """The fast path on one line, without a cache (for tests)."""
-    return _FastLines()(content, line)
+def _fast_line(content: str, line: int) -> _FastStatement | A.RelationStmt | None:
+    """The fast path on one line, without a cache, with relations parsed (for tests)."""
+    done = _FastLines()(content, line)
+    return done.parsed() if isinstance(done, A.RelationLine) else done
 
 # Off for tests that compare the two paths.
 FAST_PATH = True
@@ -594,7 +590,7 @@ def parse(source: str, diags: Diagnostics) -> A.Program:
     ['BodyDecl', 'RelationStmt']
     """
     reader = StatementReader(source, diags)
-    statements = tuple(reader)
+    statements = tuple(s.parsed() if isinstance(s, A.RelationLine) else s for s in reader)  # none: not compact
     return A.Program(statements, reader.fini, reader.span)
 
 
@@ -603,16 +599,21 @@ class StatementReader:
 
     Iterate once; a consumer that keeps only what it needs of each statement (the
     model builder) never holds the whole tree. Afterwards `fini` is the span of the
-    FINI statement (None without one) and `span` that of the program."""
+    FINI statement (None without one) and `span` that of the program.
 
-    def __init__(self, source: str, diags: Diagnostics) -> None:
+    With `compact`, a relation that the fast path read comes as an `A.RelationLine`
+    (which the model builder takes as it is) instead of a RelationStmt."""
+
+    def __init__(self, source: str, diags: Diagnostics, compact: bool = False) -> None:
         self.source = source
         self.diags = diags
+        self.compact = compact
         self.fini: Span | None = None
         self.span = Span(1, 1, 1, 1)
 
-    def __iter__(self) -> Iterator[A.Statement]:
+    def __iter__(self) -> Iterator[A.Statement | A.RelationLine]:
         diags = self.diags
+        compact = self.compact
         body: _OpenBody | None = None
         self.span = last = Span(1, 1, 1, 1)
         fast = _FastLines() if FAST_PATH else None
@@ -633,8 +634,11 @@ class StatementReader:
                 continue
             assert not isinstance(stmt, tuple)
             last, last_feature = stmt.span, None
-            if kind is A.RelationStmt:
-                assert isinstance(stmt, A.RelationStmt)
+            if kind is A.RelationLine and not compact:
+                assert isinstance(stmt, A.RelationLine)
+                stmt, kind = stmt.parsed(), A.RelationStmt
+            if kind is A.RelationStmt or kind is A.RelationLine:
+                assert isinstance(stmt, (A.RelationStmt, A.RelationLine))
                 if body is not None and not body.interrupted:
                     word, head_span = _head(stmt)
                     diags.error(Code.STATEMENT_IN_BODY, head_span, statement=word)
