@@ -551,13 +551,13 @@ class _FastLines:
 
 def _relation(m: re.Match[str], content: str, line: int) -> A.RelationLine | None:
     """`KIND / F OF B, F OF B`, matched by _RELATION_RE."""
-    g = m.group
-    f1, b1, f2, b2 = g(2).upper(), g(4).upper(), g(5).upper(), g(7).upper()
+    (_, _), (hs, he), (s2, e2), _, (s4, e4), (s5, e5), _, (s7, e7) = m.regs
+    up = content.upper()  # the matched line is ASCII but for blanks: the same columns
+    f1, b1, f2, b2 = up[s2:e2], up[s4:e4], up[s5:e5], up[s7:e7]
     if f1 in RESERVED or b1 in RESERVED or f2 in RESERVED or b2 in RESERVED:
         return None
-    (_, _), (hs, _), (s2, e2), _, (s4, e4), (s5, e5), _, (s7, e7) = m.regs
     at = _regs_on(line)
-    return A.RelationLine(RELATION_HEADS[g(1).upper()], (f1, b1, f2, b2), _new(Span, at + (hs << COLUMN_SHIFT | e7)),
+    return A.RelationLine(RELATION_HEADS[up[hs:he]], (f1, b1, f2, b2), _new(Span, at + (hs << COLUMN_SHIFT | e7)),
                           content.strip(), at, (s2, e2, s4, e4, s5, e5, s7, e7))
 
 
