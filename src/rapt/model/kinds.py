@@ -5,7 +5,15 @@ from dataclasses import dataclass
 from enum import Enum
 
 
-class FeatureKind(Enum):
+class _FastHash:
+    """A member hashes by identity, in C: every stage keys dicts by kind, and Enum's own
+    __hash__ (hash of the name, a Python-level call) cost more than the lookup. Members
+    are singletons compared by identity, so the two agree."""
+
+    __hash__ = object.__hash__
+
+
+class FeatureKind(_FastHash, Enum):
     FACE = "FACE"
     SHAFT = "SHAFT"
     HOLE = "HOLE"
@@ -13,7 +21,7 @@ class FeatureKind(Enum):
     VERTEX = "VERTEX"
 
 
-class RelationKind(Enum):
+class RelationKind(_FastHash, Enum):
     AGAINST = "AGAINST"
     FITS = "FITS"
     COPLANAR = "COPLANAR"
@@ -23,7 +31,7 @@ class RelationKind(Enum):
     FIX_BODY = "FIX_BODY"  # FIX / B
 
 
-class ActionKind(Enum):
+class ActionKind(_FastHash, Enum):
     MOVE = "MOVE"                  # MOVE / B
     MOVE_PARLEL = "MOVE_PARLEL"    # MOVE / B, PARLEL, F OF B [, d]
     TWIST = "TWIST"                # TWIST / B, F OF B [, a]
@@ -46,8 +54,13 @@ class RelationSpec:
     dof: dict[frozenset[FeatureKind], int]
     hint: str
 
+    def __post_init__(self) -> None:
+        # the accepted pairs in both orders, looked up without making a set per question
+        ordered = frozenset((a, b) for p in self.pairs for a in p for b in p if len(p) == 1 or a is not b)
+        object.__setattr__(self, "_ordered", ordered)
+
     def accepts(self, k1: FeatureKind, k2: FeatureKind) -> bool:
-        return frozenset({k1, k2}) in self.pairs
+        return (k1, k2) in self._ordered  # type: ignore[attr-defined]
 
     def dof_of(self, k1: FeatureKind, k2: FeatureKind) -> int:
         return self.dof[frozenset({k1, k2})]
