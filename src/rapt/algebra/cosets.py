@@ -65,6 +65,14 @@ class Coset:
         """left @ C @ right = (left H left^-1) (left rep right)."""
         return _coset(self.group.conjugate(left), left @ self.rep @ right)
 
+    def times(self, right: np.ndarray) -> Coset:
+        """C @ right = H (rep right): transport(I, right), which leaves the group as it is."""
+        return _coset(self.group, self.rep @ right)
+
+    def moved(self, left: np.ndarray) -> Coset:
+        """left @ C = (left H left^-1) (left rep): transport(left, I)."""
+        return _coset(self.group.conjugate(left), left @ self.rep)
+
     def element(self, params: ArrayLike) -> np.ndarray:
         """group.element(params) @ rep."""
         x: np.ndarray = self.group.element(params) @ self.rep

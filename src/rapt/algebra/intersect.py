@@ -18,10 +18,10 @@ import math
 from dataclasses import dataclass
 
 from . import _vec as V
-from ._structure import decompose, intersect_subgroups, residual, sub_sum
+from ._structure import decompose, intersect_subgroups, residual, rotation_group, sub_sum
 from ._vec import Mat, Vec
 from .cosets import Coset, _coset
-from .subgroups import Subgroup, SubgroupKind, Subspace, join, split
+from .subgroups import IDENTITY as _IDENTITY, Subgroup, SubgroupKind, Subspace, join, split
 from .tolerance import DEFAULT_TOL, Tolerance
 
 K = SubgroupKind
@@ -60,6 +60,16 @@ def intersect(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Intersectio
     least one in H1's translation subspace; so when c1 ⊆ c2 the result keeps c1's rep.
     """
     H1, H2 = c1.group, c2.group
+    if H1.kind is _R and H2.kind is _R:
+        fast = _meet_revolutes(c1, c2, tol)
+        if fast is not None:
+            return fast
+    return intersect_general(c1, c2, tol)
+
+
+def intersect_general(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Intersection:
+    """intersect without the special cases: what each of them is tested against."""
+    H1, H2 = c1.group, c2.group
     Kg = intersect_subgroups(H1, H2, tol)
     conditions = 6 - (H1._dim + H2._dim - Kg._dim)
     R1, t1 = split(c1.rep)
@@ -79,6 +89,76 @@ def intersect(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Intersectio
         violation=max(lin, ang),
         consistent=ok,
         redundant=ok and (Kg._dim == H1._dim or Kg._dim == H2._dim),
+        violation_linear=lin,
+        violation_angular=ang,
+    )
+    return out
+
+
+_R = K.R
+_L0: Subspace = (0, V.ZERO)
+_new = object.__new__
+
+
+def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None:
+    """intersect for two revolute cosets (kind R) about parallel axes; None when the axes
+    are not parallel (the general path then applies).
+
+    The general path specialised, step for step: no translations (L1 = L2 = 0), no pitch,
+    so H1 ∩ H2 is R (same axis) or E, and solve() goes through _family with
+    L1 + L2 = 0 (both the axial and the perpendicular parts active) and no turns to pick.
+    """
+    H1, H2 = c1.group, c2.group
+    u, u2 = H1._u, H2._u
+    ux, uy, uz = u
+    vx, vy, vz = u2
+    ang_tol, lin_tol = tol.angular, tol.linear
+    # V.parallel(u, u2, ang_tol)
+    wx, wy, wz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+    if not math.sqrt(wx * wx + wy * wy + wz * wz) <= ang_tol:
+        return None
+    c1p, c2p = H1._c, H2._c
+    # intersect_subgroups: a common rotation needs equal screw offsets v = c x u (aligned)
+    v1 = V.cross(c1p, u)
+    v2 = V.cross(c2p, u2)
+    if ux * vx + uy * vy + uz * vz <= 0.0:
+        w = (-v2[0] - v1[0], -v2[1] - v1[1], -v2[2] - v1[2])
+    else:
+        w = (v2[0] - v1[0], v2[1] - v1[1], v2[2] - v1[2])
+    if math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) > lin_tol:
+        Kg: Subgroup = _IDENTITY
+    else:
+        Kg = rotation_group(u, V.add(H1.screw_offset, V.ZERO), _L0, tol)
+    R1, t1 = split(c1.rep)
+    R2, t2 = split(c2.rep)
+    Rd = V.matmul_t(R2, R1)
+    td = V.sub(t2, V.matvec(Rd, t1))
+    # _family, parallel axes, p1 = p2 = 0
+    phi = V.angle_about(Rd, u)
+    ang = V.angle_between(V.rot(u, phi), Rd)
+    x = V.add(V.matvec(V.rot(u, -phi), V.sub(td, c2p)), c1p)
+    xp = V.perp(x, u)
+    t = 0.0
+    if V.norm(xp) > lin_tol:
+        t = V.signed_angle(xp, V.scale(-1.0, V.perp(V.sub(c2p, c1p), u)), u)
+    t2a = math.remainder(t - phi, V.TWO_PI)
+    r1 = V.rot(u, t)
+    r2 = V.rot(u, t2a)
+    # solve(): the offsets (I - r) c, then the remainder (L1 + L2 = 0 keeps all of it)
+    off1 = V.ZERO if c1p == V.ZERO else V.sub(c1p, V.matvec(r1, c1p))
+    off2 = V.ZERO if c2p == V.ZERO else V.sub(c2p, V.matvec(r2, c2p))
+    e = V.add(V.sub(V.matvec(r2, td), off1), off2)
+    lin = V.norm(e)
+    ok = ang <= ang_tol and lin <= lin_tol
+    kd = Kg._dim
+    coset = _coset(Kg, join(V.matmul(r1, R1), V.add(V.matvec(r1, t1), off1))) if ok else None
+    out = _new(Intersection)
+    out.__dict__.update(
+        coset=coset,
+        conditions=4 + kd,
+        violation=max(lin, ang),
+        consistent=ok,
+        redundant=ok and kd == 1,
         violation_linear=lin,
         violation_angular=ang,
     )

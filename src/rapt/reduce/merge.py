@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rapt.network.graph import EYE, NO_LINKS, WORLD, Cell, Link
+from rapt.network.graph import NO_LINKS, WORLD, Cell, Link
 from rapt.network.provenance import Provenance
 from rapt.reduce.solution import insert, new_link
 from rapt.reduce.state import Absorbed, State
@@ -23,15 +23,15 @@ def merge(st: State, fix: Link) -> bool:
         return False
     b2a = fix.coset.rep
     adj = net.adj
+    back: np.ndarray | None   # survivor2gone, made when a link needs it
     if b == WORLD or (a != WORLD and len(adj[a]) < len(adj[b])):
-        survivor, gone, gone2survivor = b, a, st.inverse(b2a)
+        survivor, gone, gone2survivor, back = b, a, st.inverse(b2a), b2a
     else:
-        survivor, gone, gone2survivor = a, b, b2a
+        survivor, gone, gone2survivor, back = a, b, b2a, None
     net.remove(fix)
     fix_prov = fix.prov
     st.absorbed[gone] = Absorbed(survivor, gone2survivor, fix_prov)
     st.counts["merge"] += 1
-    back: np.ndarray | None = None   # survivor2gone, made when a link needs it
     links = net.links
     for c in list(adj[gone]):
         moved = links[(gone, c) if gone < c else (c, gone)]
@@ -41,10 +41,10 @@ def merge(st: State, fix: Link) -> bool:
             back = st.inverse(gone2survivor)
         if not moved.cell.links:  # a private link: re-express its coset directly
             if moved.a == gone:
-                coset = moved.coset.transport(gone2survivor, EYE)
+                coset = moved.coset.moved(gone2survivor)
                 link = new_link(survivor, c, Cell(coset, prov))
             else:
-                coset = moved.coset.transport(EYE, back)
+                coset = moved.coset.times(back)
                 link = new_link(c, survivor, Cell(coset, prov))
         else:  # a grasp link: keep the shared cell, change how this link sees it
             eye = np.eye(4)
