@@ -16,6 +16,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from math import atan2, cos, remainder, sin, sqrt
+
+import numpy as np
 
 from . import _vec as V
 from ._structure import decompose, intersect_subgroups, residual, rotation_group, sub_sum
@@ -98,60 +101,138 @@ def intersect_general(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Int
 _R = K.R
 _L0: Subspace = (0, V.ZERO)
 _new = object.__new__
+_fromiter = np.fromiter
+_FLOAT = np.dtype(float)
+ZERO = V.ZERO
+TWO_PI = V.TWO_PI
 
 
 def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None:
     """intersect for two revolute cosets (kind R) about parallel axes; None when the axes
     are not parallel (the general path then applies).
 
-    The general path specialised, step for step: no translations (L1 = L2 = 0), no pitch,
-    so H1 ∩ H2 is R (same axis) or E, and solve() goes through _family with
-    L1 + L2 = 0 (both the axial and the perpendicular parts active) and no turns to pick.
+    The general path specialised, step for step and in the same floating-point order (the
+    _vec helpers written out): no translations (L1 = L2 = 0) and no pitch, so H1 ∩ H2 is
+    R (the same axis) or E, and solve() is _family's parallel case with L1 + L2 = 0 (the
+    axial and the perpendicular parts both active) and no screw turns to pick.
     """
     H1, H2 = c1.group, c2.group
-    u, u2 = H1._u, H2._u
-    ux, uy, uz = u
-    vx, vy, vz = u2
+    ux, uy, uz = H1._u
+    vx, vy, vz = H2._u
     ang_tol, lin_tol = tol.angular, tol.linear
-    # V.parallel(u, u2, ang_tol)
+    # V.parallel(u, u2)
     wx, wy, wz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
-    if not math.sqrt(wx * wx + wy * wy + wz * wz) <= ang_tol:
+    if not sqrt(wx * wx + wy * wy + wz * wz) <= ang_tol:
         return None
     c1p, c2p = H1._c, H2._c
-    # intersect_subgroups: a common rotation needs equal screw offsets v = c x u (aligned)
-    v1 = V.cross(c1p, u)
-    v2 = V.cross(c2p, u2)
+    px, py, pz = c1p
+    qx, qy, qz = c2p
+    # intersect_subgroups: a common rotation needs the (aligned) offsets c x u to agree
+    ax, ay, az = py * uz - pz * uy, pz * ux - px * uz, px * uy - py * ux
+    bx, by, bz = qy * vz - qz * vy, qz * vx - qx * vz, qx * vy - qy * vx
     if ux * vx + uy * vy + uz * vz <= 0.0:
-        w = (-v2[0] - v1[0], -v2[1] - v1[1], -v2[2] - v1[2])
+        wx, wy, wz = -bx - ax, -by - ay, -bz - az
     else:
-        w = (v2[0] - v1[0], v2[1] - v1[1], v2[2] - v1[2])
-    if math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) > lin_tol:
+        wx, wy, wz = bx - ax, by - ay, bz - az
+    if sqrt(wx * wx + wy * wy + wz * wz) > lin_tol:
         Kg: Subgroup = _IDENTITY
     else:
-        Kg = rotation_group(u, V.add(H1.screw_offset, V.ZERO), _L0, tol)
-    R1, t1 = split(c1.rep)
-    R2, t2 = split(c2.rep)
-    Rd = V.matmul_t(R2, R1)
-    td = V.sub(t2, V.matvec(Rd, t1))
-    # _family, parallel axes, p1 = p2 = 0
-    phi = V.angle_about(Rd, u)
-    ang = V.angle_between(V.rot(u, phi), Rd)
-    x = V.add(V.matvec(V.rot(u, -phi), V.sub(td, c2p)), c1p)
-    xp = V.perp(x, u)
+        Kg = rotation_group(H1._u, V.add(H1.screw_offset, V.ZERO), _L0, tol)
+    (a00, a01, a02, t10, a10, a11, a12, t11, a20, a21, a22, t12,
+     _, _, _, _) = c1.rep.ravel().tolist()
+    (x0, y0, z0, t20, x1, y1, z1, t21, x2, y2, z2, t22,
+     _, _, _, _) = c2.rep.ravel().tolist()
+    # Rd = R2 R1^T, td = t2 - Rd t1
+    d00 = x0 * a00 + y0 * a01 + z0 * a02
+    d01 = x0 * a10 + y0 * a11 + z0 * a12
+    d02 = x0 * a20 + y0 * a21 + z0 * a22
+    d10 = x1 * a00 + y1 * a01 + z1 * a02
+    d11 = x1 * a10 + y1 * a11 + z1 * a12
+    d12 = x1 * a20 + y1 * a21 + z1 * a22
+    d20 = x2 * a00 + y2 * a01 + z2 * a02
+    d21 = x2 * a10 + y2 * a11 + z2 * a12
+    d22 = x2 * a20 + y2 * a21 + z2 * a22
+    e0 = t20 - (d00 * t10 + d01 * t11 + d02 * t12)
+    e1 = t21 - (d10 * t10 + d11 * t11 + d12 * t12)
+    e2 = t22 - (d20 * t10 + d21 * t11 + d22 * t12)
+    # phi = V.angle_about(Rd, u)
+    tr = d00 + d11 + d22
+    m0 = d00 * ux + d01 * uy + d02 * uz
+    m1 = d10 * ux + d11 * uy + d12 * uz
+    m2 = d20 * ux + d21 * uy + d22 * uz
+    phi = atan2(ux * (d21 - d12) + uy * (d02 - d20) + uz * (d10 - d01), tr - (ux * m0 + uy * m1 + uz * m2))
+    # P = V.rot(u, phi); ang = V.angle_between(P, Rd) = V.angle(Rd P^T)
+    c, s = cos(phi), sin(phi)
+    k = 1.0 - c
+    p00, p01, p02 = c + k * ux * ux, k * ux * uy - s * uz, k * ux * uz + s * uy
+    p10, p11, p12 = k * ux * uy + s * uz, c + k * uy * uy, k * uy * uz - s * ux
+    p20, p21, p22 = k * ux * uz - s * uy, k * uy * uz + s * ux, c + k * uz * uz
+    g0 = (d20 * p10 + d21 * p11 + d22 * p12) - (d10 * p20 + d11 * p21 + d12 * p22)
+    g1 = (d00 * p20 + d01 * p21 + d02 * p22) - (d20 * p00 + d21 * p01 + d22 * p02)
+    g2 = (d10 * p00 + d11 * p01 + d12 * p02) - (d00 * p10 + d01 * p11 + d02 * p12)
+    trq = (d00 * p00 + d01 * p01 + d02 * p02) + (d10 * p10 + d11 * p11 + d12 * p12) + (d20 * p20 + d21 * p21 + d22 * p22)
+    ang = atan2(0.5 * sqrt(g0 * g0 + g1 * g1 + g2 * g2), 0.5 * (trq - 1.0))
+    # x = V.rot(u, -phi) (td - c2) + c1
+    c, s = cos(-phi), sin(-phi)
+    k = 1.0 - c
+    hx, hy, hz = e0 - qx, e1 - qy, e2 - qz
+    xx = (c + k * ux * ux) * hx + (k * ux * uy - s * uz) * hy + (k * ux * uz + s * uy) * hz + px
+    xy = (k * ux * uy + s * uz) * hx + (c + k * uy * uy) * hy + (k * uy * uz - s * ux) * hz + py
+    xz = (k * ux * uz - s * uy) * hx + (k * uy * uz + s * ux) * hy + (c + k * uz * uz) * hz + pz
+    # xp = V.perp(x, u); t fixed by the perpendicular part when xp is not 0
+    sd = xx * ux + xy * uy + xz * uz
+    xx, xy, xz = xx - sd * ux, xy - sd * uy, xz - sd * uz
     t = 0.0
-    if V.norm(xp) > lin_tol:
-        t = V.signed_angle(xp, V.scale(-1.0, V.perp(V.sub(c2p, c1p), u)), u)
-    t2a = math.remainder(t - phi, V.TWO_PI)
-    r1 = V.rot(u, t)
-    r2 = V.rot(u, t2a)
-    # solve(): the offsets (I - r) c, then the remainder (L1 + L2 = 0 keeps all of it)
-    off1 = V.ZERO if c1p == V.ZERO else V.sub(c1p, V.matvec(r1, c1p))
-    off2 = V.ZERO if c2p == V.ZERO else V.sub(c2p, V.matvec(r2, c2p))
-    e = V.add(V.sub(V.matvec(r2, td), off1), off2)
-    lin = V.norm(e)
+    if sqrt(xx * xx + xy * xy + xz * xz) > lin_tol:
+        # V.signed_angle(xp, -V.perp(c2 - c1, u), u)
+        yx, yy, yz = qx - px, qy - py, qz - pz
+        sd = yx * ux + yy * uy + yz * uz
+        yx, yy, yz = -1.0 * (yx - sd * ux), -1.0 * (yy - sd * uy), -1.0 * (yz - sd * uz)
+        cx, cy, cz = xy * yz - xz * yy, xz * yx - xx * yz, xx * yy - xy * yx
+        t = atan2(ux * cx + uy * cy + uz * cz,
+                  (xx * yx + xy * yy + xz * yz) - (xx * ux + xy * uy + xz * uz) * (yx * ux + yy * uy + yz * uz))
+    # r1 = V.rot(u, t), r2 = V.rot(u, remainder(t - phi, 2 pi))
+    c, s = cos(t), sin(t)
+    k = 1.0 - c
+    r00, r01, r02 = c + k * ux * ux, k * ux * uy - s * uz, k * ux * uz + s * uy
+    r10, r11, r12 = k * ux * uy + s * uz, c + k * uy * uy, k * uy * uz - s * ux
+    r20, r21, r22 = k * ux * uz - s * uy, k * uy * uz + s * ux, c + k * uz * uz
+    t2 = remainder(t - phi, TWO_PI)
+    c, s = cos(t2), sin(t2)
+    k = 1.0 - c
+    q00, q01, q02 = c + k * ux * ux, k * ux * uy - s * uz, k * ux * uz + s * uy
+    q10, q11, q12 = k * ux * uy + s * uz, c + k * uy * uy, k * uy * uz - s * ux
+    q20, q21, q22 = k * ux * uz - s * uy, k * uy * uz + s * ux, c + k * uz * uz
+    # off = (I - r) c for each side (0 for an axis through the origin)
+    if c1p == ZERO:
+        o0 = o1 = o2 = 0.0
+    else:
+        o0 = px - (r00 * px + r01 * py + r02 * pz)
+        o1 = py - (r10 * px + r11 * py + r12 * pz)
+        o2 = pz - (r20 * px + r21 * py + r22 * pz)
+    if c2p == ZERO:
+        f0 = f1 = f2 = 0.0
+    else:
+        f0 = qx - (q00 * qx + q01 * qy + q02 * qz)
+        f1 = qy - (q10 * qx + q11 * qy + q12 * qz)
+        f2 = qz - (q20 * qx + q21 * qy + q22 * qz)
+    # the remainder r2 td - off1 + off2: L1 + L2 = 0 keeps all of it
+    e0, e1, e2 = (q00 * e0 + q01 * e1 + q02 * e2) - o0 + f0, (q10 * e0 + q11 * e1 + q12 * e2) - o1 + f1, \
+        (q20 * e0 + q21 * e1 + q22 * e2) - o2 + f2
+    lin = sqrt(e0 * e0 + e1 * e1 + e2 * e2)
     ok = ang <= ang_tol and lin <= lin_tol
     kd = Kg._dim
-    coset = _coset(Kg, join(V.matmul(r1, R1), V.add(V.matvec(r1, t1), off1))) if ok else None
+    coset = None
+    if ok:
+        # (r1 R1, r1 t1 + off1)
+        coset = _coset(Kg, _fromiter((
+            r00 * a00 + r01 * a10 + r02 * a20, r00 * a01 + r01 * a11 + r02 * a21, r00 * a02 + r01 * a12 + r02 * a22,
+            (r00 * t10 + r01 * t11 + r02 * t12) + o0,
+            r10 * a00 + r11 * a10 + r12 * a20, r10 * a01 + r11 * a11 + r12 * a21, r10 * a02 + r11 * a12 + r12 * a22,
+            (r10 * t10 + r11 * t11 + r12 * t12) + o1,
+            r20 * a00 + r21 * a10 + r22 * a20, r20 * a01 + r21 * a11 + r22 * a21, r20 * a02 + r21 * a12 + r22 * a22,
+            (r20 * t10 + r21 * t11 + r22 * t12) + o2,
+            0.0, 0.0, 0.0, 1.0), _FLOAT, 16).reshape(4, 4))
     out = _new(Intersection)
     out.__dict__.update(
         coset=coset,
