@@ -11,11 +11,13 @@ Three cases, by the shape of the node's component in the reduced network:
 """
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
 
-from rapt.algebra import Coset
+from rapt.algebra import Coset, compose_cosets
+from rapt.algebra import relations as rel
 from rapt.algebra import transforms as tf
 from rapt.algebra.tolerance import Tolerance
 from rapt.network.blocks import biconnected_blocks
@@ -25,7 +27,7 @@ from rapt.solve.placement import Placed
 _RANK_RTOL = 1e-8
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Freedom:
     dof: int
     description: str
@@ -103,53 +105,86 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
         sample[n] = placed.pose[n]
         span[n] = out[n].twists
     below_linear: set[int] = set()
-    # the words for a world coset depend only on its group's data (formatted to 6 digits,
-    # a zero of either sign as 0): equal data, as repeated parts give, are described once
-    words: dict[tuple[object, ...], str] = {}
+    # A node's world coset (its feasible set: the product of the link cosets on its path)
+    # is composed when the walk reaches it, from its parent's, and a node's walk state
+    # (world coset, span, sample) is dropped once its last child is walked: a chain holds
+    # one or two at a time rather than one per node (about 1 KB each).
+    world: dict[int, Coset | None] = {WORLD: rel.identity_link()}
+    children = Counter(placed.parent.values())
+    coset_from = placed.coset_from
+    parent_of = placed.parent
 
-    def describe(wc: Coset) -> str:
+    def walked(node: int) -> None:
+        p = parent_of.get(node)
+        if p is None:
+            return
+        left = children[p] - 1
+        children[p] = left
+        if left == 0:
+            del children[p]
+            world.pop(p, None)
+            span.pop(p, None)
+            sample.pop(p, None)
+
+    # the freedom of a world coset depends only on its group's data (the words are
+    # formatted to 6 digits, a zero of either sign as 0): equal data, as repeated parts
+    # give, share one Freedom (its twist basis read-only)
+    shared: dict[tuple[object, ...], Freedom] = {}
+
+    def coset_freedom(wc: Coset) -> Freedom:
         g = wc.group
         key = (id(g.kind), g._u, g._c, g.pitch)
-        text = words.get(key)
-        if text is None:
-            text = wc.describe()
-            if len(words) < 4096:
-                words[key] = text
-        return text
+        fr = shared.get(key)
+        if fr is None:
+            basis = g.basis()
+            basis.flags.writeable = False
+            fr = Freedom(wc.dim, wc.describe(), basis)
+            if len(shared) < 4096:
+                shared[key] = fr
+        return fr
 
     def sample_of(n: int) -> np.ndarray:
         if n not in sample:
-            w = placed.world_coset.get(n)
+            w = world.get(n)
             assert w is not None  # nodes without a coset get their sample when placed
             sample[n] = w.element(uniform(w.dim))
         return sample[n]
 
     for node in placed.pose:
         if node == WORLD or node in out:
+            walked(node)
             continue
         comp = placed.component[node]
         if comp != WORLD:
             out[node] = Freedom(6, _FREE, np.eye(6))
+            walked(node)
             continue
-        parent = placed.parent[node]
-        if parent in linear or parent in below_linear:
-            below_linear.add(node)
-        wc = None if node in below_linear else placed.world_coset.get(node)
-        if wc is not None:
-            basis = wc.group.basis()
-            span[node] = basis
-            out[node] = Freedom(wc.dim, describe(wc), basis)
-            continue
+        parent = parent_of[node]
         link = net.link(parent, node)
         assert link is not None
+        if parent in linear or parent in below_linear:
+            below_linear.add(node)
+            wc = None
+        else:
+            wp = world[parent]
+            wc = None if wp is None else compose_cosets(wp, coset_from(link, parent), tol).coset
+        if node in children:  # its children read it
+            world[node] = wc
+        if wc is not None:
+            fr = out[node] = coset_freedom(wc)
+            if node in children:
+                span[node] = fr.twists
+            walked(node)
+            continue
         local = link.coset_from(parent)
         # not one coset: generic rank of the product at a random point
         Sx = sample_of(parent)
         h = local.group.element(uniform(local.dim))
         added = (tf.adjoint(Sx @ h) @ local.group.basis().T).T if local.dim else np.zeros((0, 6))
         basis = _orth(np.vstack([span[parent], added]), scale)
-        sample[node] = Sx @ h @ local.rep
-        span[node] = basis
+        if node in children:
+            sample[node] = Sx @ h @ local.rep
+            span[node] = basis
         k = basis.shape[0]
         if node in below_linear:
             out[node] = Freedom(k, describe_twists(basis, placed.pose[node][:3, 3]), basis)
@@ -157,6 +192,7 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
             parts = _path_parts(net, placed, node)
             out[node] = Freedom(k, f"{k} degrees of freedom, not a single motion group: " + "; then ".join(parts),
                                 basis)
+        walked(node)
     return out
 
 

@@ -14,22 +14,47 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rapt.algebra import Coset, compose_cosets, intersect
-from rapt.algebra import relations as rel
+from rapt.algebra import Coset, intersect
 from rapt.algebra.tolerance import Tolerance
 from rapt.network.graph import EYE, WORLD, Link, Network
 from rapt.reduce import Reduction
 
 
+class LinkCosets:
+    """`link.coset_from(x)`, with the inverse of a shared coset object (a repeated part's
+    link) made once. The entries keep their cosets alive, so the ids stay valid."""
+
+    __slots__ = ("_inverses",)
+
+    def __init__(self) -> None:
+        self._inverses: dict[int, tuple[Coset, Coset]] = {}
+
+    def __call__(self, link: Link, x: int) -> Coset:
+        if link.left is not None or link.right is not None:
+            return link.coset_from(x)
+        c = link.cell.coset
+        if x == link.a:
+            return c
+        hit = self._inverses.get(id(c))
+        if hit is None:
+            hit = (c, c.inverse())
+            if len(self._inverses) < 4096:
+                self._inverses[id(c)] = hit
+        return hit[1]
+
+
 @dataclass
 class Placed:
-    """Poses of the surviving nodes and how each was reached."""
+    """Poses of the surviving nodes and how each was reached.
+
+    A node's feasible set in the world (the product of the link cosets on its path) is not
+    kept here: the freedom walk composes it along `parent` and drops it as it goes."""
 
     pose: dict[int, np.ndarray] = field(default_factory=dict)
-    world_coset: dict[int, Coset | None] = field(default_factory=dict)  # feasible set in the world
     parent: dict[int, int] = field(default_factory=dict)               # the tree edge used
     component: dict[int, int] = field(default_factory=dict)            # component root
     failed: list[int] = field(default_factory=list)                    # nodes with an empty feasible set
+    coset_from: LinkCosets = field(default_factory=LinkCosets)         # the link cosets seen from a node
 
 
 def min_situations(net: Network, red: Reduction) -> dict[int, int]:
@@ -51,7 +76,6 @@ def instance_pose(placed: Placed, red: Reduction, node: int) -> np.ndarray:
 def place_nodes(net: Network, red: Reduction, tol: Tolerance) -> Placed:
     placed = Placed()
     placed.pose[WORLD] = np.eye(4)
-    placed.world_coset[WORLD] = rel.identity_link()
     placed.component[WORLD] = WORLD
     first_sit = min_situations(net, red)
     roots = sorted(first_sit, key=lambda n: (first_sit[n], n))
@@ -69,24 +93,7 @@ def place_nodes(net: Network, red: Reduction, tol: Tolerance) -> Placed:
             break
         return EYE  # read-only: a root's pose is a copy of it
 
-    # the inverse of a shared coset object (a repeated part's link), made once; the
-    # entries keep their cosets alive, so the ids stay valid
-    inverses: dict[int, tuple[Coset, Coset]] = {}
-
-    def coset_from(link: Link, x: int) -> Coset:
-        """link.coset_from(x)."""
-        if link.left is not None or link.right is not None:
-            return link.coset_from(x)
-        c = link.cell.coset
-        if x == link.a:
-            return c
-        hit = inverses.get(id(c))
-        if hit is None:
-            hit = (c, c.inverse())
-            if len(inverses) < 4096:
-                inverses[id(c)] = hit
-        return hit[1]
-
+    coset_from = placed.coset_from
     pose = placed.pose
     links = net.links
     adj = net.adj
@@ -102,7 +109,6 @@ def place_nodes(net: Network, red: Reduction, tol: Tolerance) -> Placed:
             if y in pose:
                 continue
             feasible: Coset | None = None
-            wc: Coset | None = None
             for x in adj[y]:
                 if x not in pose:
                     continue
@@ -112,8 +118,6 @@ def place_nodes(net: Network, red: Reduction, tol: Tolerance) -> Placed:
                 if feasible is None:
                     feasible = cand
                     placed.parent[y] = x
-                    wx = placed.world_coset.get(x)
-                    wc = None if wx is None else compose_cosets(wx, local, tol).coset
                 else:
                     res = intersect(feasible, cand, tol)
                     if res.coset is None:
@@ -122,7 +126,6 @@ def place_nodes(net: Network, red: Reduction, tol: Tolerance) -> Placed:
                     feasible = res.coset
             assert feasible is not None
             pose[y] = feasible.project(reference(y))
-            placed.world_coset[y] = wc
             placed.component[y] = placed.component[placed.parent[y]]
             for nb in adj[y]:
                 if nb not in pose:
@@ -134,7 +137,6 @@ def place_nodes(net: Network, red: Reduction, tol: Tolerance) -> Placed:
         if r not in placed.pose:
             ref = reference(r)
             placed.pose[r] = np.eye(4) if ref is EYE else ref
-            placed.world_coset[r] = None
             placed.component[r] = r
             grow(r)
     return placed

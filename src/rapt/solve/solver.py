@@ -79,7 +79,6 @@ def solve_symbolic(
 ) -> tuple[Solution, Residue]:
     placed = place_nodes(net, red, tol)
     free = compute_freedoms(net, placed, tol, scale)
-    placed.world_coset.clear()  # read only by the freedoms: about 1 KB a node, before the check's peak
     poses = {key: instance_pose(placed, red, n) for key, n in net.node_of.items()}
     bad = batched_violations(model, poses, scale)
     numeric_nodes = _residue(net, red, placed, free, bad) if bad or net.non_coset else set()
