@@ -59,7 +59,8 @@ def _on_cycles(st: State) -> set[int]:
 
 def chain_pass(st: State, max_cycle: int) -> bool:
     """Search cycles through the changed links; True when any link was replaced."""
-    todo = [lk for lk in st.changed if st.net.link(lk.a, lk.b) is lk]
+    links = st.net.links
+    todo = [lk for lk in st.changed if links.get((lk.a, lk.b) if lk.a < lk.b else (lk.b, lk.a)) is lk]
     st.changed.clear()
     if not todo:
         return False

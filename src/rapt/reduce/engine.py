@@ -21,7 +21,7 @@ from rapt.network.graph import Cell, Link, Network
 from rapt.reduce.chaining import chain_pass
 from rapt.reduce.conflicts import emit
 from rapt.reduce.merge import merge
-from rapt.reduce.solution import insert
+from rapt.reduce.solution import insert, insert_private
 from rapt.reduce.state import Absorbed, Conflict, State
 
 
@@ -58,10 +58,10 @@ def reduce_network(
         if st.conflicts:
             break
         if sl.tie is None:
-            cell = Cell(sl.coset, sl.prov, [])
-        else:
-            cell = cells.setdefault(sl.tie, Cell(sl.coset, sl.prov))
-        link = Link(sl.a, sl.b, cell)   # new_link, inlined: one per stated link
+            insert_private(st, sl.a, sl.b, sl.coset, sl.prov)
+            continue
+        cell = cells.setdefault(sl.tie, Cell(sl.coset, sl.prov))
+        link = Link(sl.a, sl.b, cell)   # new_link, inlined
         cell.links.append(link)
         insert(st, link)
     # merges only after every stated link is in: a merge moves the links it finds

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from rapt.network.graph import NO_LINKS, WORLD, Cell, Link
+from rapt.network.graph import NO_LINKS, WORLD, Link
 from rapt.network.provenance import Provenance
-from rapt.reduce.solution import insert, new_link
+from rapt.reduce.solution import insert, insert_private, new_link
 from rapt.reduce.state import Absorbed, State
 
 
@@ -41,19 +41,18 @@ def merge(st: State, fix: Link) -> bool:
             back = st.inverse(gone2survivor)
         if not moved.cell.links:  # a private link: re-express its coset directly
             if moved.a == gone:
-                coset = moved.coset.moved(gone2survivor)
-                link = new_link(survivor, c, Cell(coset, prov))
+                insert_private(st, survivor, c, moved.coset.moved(gone2survivor), prov)
             else:
-                coset = moved.coset.times(back)
-                link = new_link(c, survivor, Cell(coset, prov))
-        else:  # a grasp link: keep the shared cell, change how this link sees it
-            eye = np.eye(4)
-            if moved.a == gone:
-                left = gone2survivor @ (moved.left if moved.left is not None else eye)
-                link = new_link(survivor, c, moved.cell, left, moved.right)
-            else:
-                right = (moved.right if moved.right is not None else eye) @ back
-                link = new_link(c, survivor, moved.cell, moved.left, right)
+                insert_private(st, c, survivor, moved.coset.times(back), prov)
+            continue
+        # a grasp link: keep the shared cell, change how this link sees it
+        eye = np.eye(4)
+        if moved.a == gone:
+            left = gone2survivor @ (moved.left if moved.left is not None else eye)
+            link = new_link(survivor, c, moved.cell, left, moved.right)
+        else:
+            right = (moved.right if moved.right is not None else eye) @ back
+            link = new_link(c, survivor, moved.cell, moved.left, right)
         insert(st, link)
     assert not adj[gone]
     adj[gone] = NO_LINKS  # type: ignore[assignment]  # emptied above; an absorbed node gets no links

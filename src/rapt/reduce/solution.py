@@ -66,6 +66,57 @@ def insert(st: State, link: Link) -> None:
     _solve_pair(st, old, link)
 
 
+def insert_private(st: State, a: int, b: int, coset: Coset, prov: Provenance) -> None:
+    """insert(st, new_link(a, b, Cell(coset, prov))) for a link of its own (no grasp cell):
+    where the pair holds a link already, the new one would only be met and dropped, so it is
+    met as a coset and never made."""
+    if st.conflicts:
+        return
+    if a != b:
+        links = st.net.links
+        key = (a, b) if a < b else (b, a)
+        old = links.get(key)
+        if old is None:
+            cell = Cell(coset, prov, [])
+            link = Link(a, b, cell)
+            cell.links.append(link)
+            links[key] = link
+            st.net.connect(a, b)
+            st.touch(link)
+            return
+        _meet(st, old, coset if a == old.a else coset.inverse(), prov)
+        return
+    cell = Cell(coset, prov, [])
+    link = Link(a, b, cell)
+    cell.links.append(link)
+    _self_loop(st, link)
+
+
+def _meet(st: State, old: Link, c_new: Coset, new_prov: Provenance) -> None:
+    """_solve_pair(st, old, new) for a new link of its own whose coset, oriented like old,
+    is c_new: old is kept (refined) and the new one dropped."""
+    st.counts["solution"] += 1
+    res = st.intersect(old.coset, c_new)
+    if not res.consistent:
+        report_conflict(
+            st, f"{st.net.name(old.a)} and {st.net.name(old.b)} cannot be related as stated",
+            res.violation, old.prov, new_prov,
+        )
+        return
+    joint = res.coset
+    assert joint is not None
+    d = joint.group._dim
+    cell = old.cell
+    dk = cell.coset.group._dim
+    dd = c_new.group._dim
+    if d == dk:
+        _warn_redundant(st, new_prov)          # the same set twice, or the new one adds nothing
+    elif d == dd:
+        _warn_redundant(st, cell.prov)
+    if d < dk:
+        refine(st, old, joint, Provenance("solution", (cell.prov, new_prov)))
+
+
 def refine(st: State, link: Link, coset: Coset, prov: Provenance) -> None:
     link.cell.coset = link.to_cell(coset)
     link.cell.prov = prov
@@ -88,6 +139,11 @@ def _self_loop(st: State, link: Link) -> None:
 
 
 def _solve_pair(st: State, old: Link, new: Link) -> None:
+    if (len(new.cell.links) <= 1 and new.cell is not old.cell
+            and new.left is None and new.right is None):  # a link of its own: old is kept
+        _detach(new)
+        _meet(st, old, new.coset if new.a == old.a else new.coset.inverse(), new.cell.prov)
+        return
     st.counts["solution"] += 1
     c_new = new.coset if new.a == old.a else new.coset.inverse()
     res = st.intersect(old.coset, c_new)
