@@ -16,7 +16,7 @@ from rapt.solve.check import Poses, Violation, statement_terms
 
 FK = FeatureKind
 RK = RelationKind
-_CHUNK = 4096   # relations per batch
+_CHUNK = 2048   # relations per batch: about 2 MB of arrays a chunk; smaller chunks cost time
 
 
 def _rot_defect(Ra: np.ndarray, Rb: np.ndarray) -> np.ndarray:
@@ -33,25 +33,27 @@ def _stacked(arrays: list[np.ndarray]) -> np.ndarray:
     return out if out.ndim == 3 else np.stack(arrays)
 
 
-def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: np.ndarray) -> np.ndarray:
+def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
     rels = model.relations
     n = len(rels)
     size = np.zeros(n)
-    # one pass: per (kind, other feature kind) the relation indices and the rows of their
-    # poses in P_all and of their feature frames in F_all (frames of equal geometry are
-    # shared arrays: each distinct one is stacked once); keys by id avoid Enum hashing
+    # one pass: per (kind, other feature kind) the relation indices, the rows of their
+    # feature frames in F_all (frames of equal geometry are shared arrays: each distinct one
+    # is stacked once), and their two poses, as references: the poses are stacked a chunk
+    # at a time, never all at once (a copy of every pose, with an index of the keys, was a
+    # third of the check's peak). Keys by id avoid Enum hashing.
     groups: dict[object, tuple[Any, ...]] = {}
     features = {name: body.features for name, body in model.bodies.items()}
     frames: list[np.ndarray] = []
     frame_row: dict[int, int] = {}
     fix_idx: list[int] = []
-    fix_rows: list[int] = []
-    FIX_BODY, AGAINST, FACE = RK.FIX_BODY, RK.AGAINST, FK.FACE
+    fix_poses: list[np.ndarray] = []
+    FIX_BODY, AGAINST, FACE, SHAFT = RK.FIX_BODY, RK.AGAINST, FK.FACE, FK.SHAFT
     for i, r in enumerate(rels):
         kind = r.kind
         if kind is FIX_BODY:
             fix_idx.append(i)
-            fix_rows.append(pindex[(r.body, r.situation)])
+            fix_poses.append(poses[(r.body, r.situation)])  # type: ignore[index]
             continue
         ra, rb = r.a, r.b
         fa = features[ra.body][ra.feature]  # type: ignore[union-attr]
@@ -64,7 +66,9 @@ def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: n
             key = id(kind)
         g = groups.get(key)
         if g is None:
-            g = groups[key] = (kind, fb.kind if kind is AGAINST else None, array("q"), [])
+            other = fb.kind if kind is AGAINST else None
+            # only a face against a shaft reads the radius
+            g = groups[key] = (kind, other, array("q"), [], [], [] if other is SHAFT else None)
         A, B = fa.feature2body, fb.feature2body
         ja = frame_row.get(id(A))
         if ja is None:
@@ -75,27 +79,34 @@ def _relation_sizes(model: Model, poses: Poses, pindex: dict[Any, int], P_all: n
             jb = frame_row[id(B)] = len(frames)
             frames.append(B)
         s = r.situation
-        g[2].extend((i, pindex[(ra.body, s)], pindex[(rb.body, s)], ja, jb))  # type: ignore[union-attr]
-        g[3].append(fb.radius or 0.0)
-    if fix_idx:
-        P = P_all[np.array(fix_rows, dtype=np.intp)]
-        size[fix_idx] = np.maximum(np.max(np.abs(P[:, :3, 3]), axis=1),
-                                   _rot_defect(np.broadcast_to(np.eye(3), (len(fix_idx), 3, 3)), P[:, :3, :3]))
+        g[2].extend((i, ja, jb))  # type: ignore[union-attr]
+        g[3].append(poses[(ra.body, s)])  # type: ignore[union-attr]
+        g[4].append(poses[(rb.body, s)])  # type: ignore[union-attr]
+        if g[5] is not None:
+            g[5].append(fb.radius or 0.0)
+    for start in range(0, len(fix_idx), _CHUNK):
+        stop = start + _CHUNK
+        P = _stacked(fix_poses[start:stop])
+        size[fix_idx[start:stop]] = np.maximum(np.max(np.abs(P[:, :3, 3]), axis=1),
+                                               _rot_defect(np.broadcast_to(np.eye(3), (P.shape[0], 3, 3)),
+                                                           P[:, :3, :3]))
     F_all = _stacked(frames) if frames else np.zeros((0, 4, 4))
-    for kind, other, rows, rad in groups.values():
-        table = np.frombuffer(rows, dtype=np.int64).reshape(-1, 5)  # the rows as they are, no copy
-        radii = np.array(rad)
+    for kind, other, rows, Pa_list, Pb_list, rad in groups.values():
+        table = np.frombuffer(rows, dtype=np.int64).reshape(-1, 3)  # the rows as they are, no copy
+        radii = None if rad is None else np.array(rad)
         # in chunks: the gathered poses and frames of a whole group would set the peak
         # memory of the solve; each row is computed on its own, so chunks change nothing
         for start in range(0, table.shape[0], _CHUNK):
             stop = start + _CHUNK
-            idx, Pa, Pb, Fa, Fb = table[start:stop].T
-            size[idx] = _group_sizes(kind, other, P_all[Pa], F_all[Fa], P_all[Pb], F_all[Fb], radii[start:stop])
+            idx, Fa, Fb = table[start:stop].T
+            size[idx] = _group_sizes(kind, other, _stacked(Pa_list[start:stop]), F_all[Fa],
+                                     _stacked(Pb_list[start:stop]), F_all[Fb],
+                                     None if radii is None else radii[start:stop])
     return size
 
 
 def _group_sizes(kind: RelationKind, other: FeatureKind | None, Pa: np.ndarray, Fa: np.ndarray, Pb: np.ndarray,
-                 Fb: np.ndarray, rad: np.ndarray) -> np.ndarray:
+                 Fb: np.ndarray, rad: np.ndarray | None) -> np.ndarray:
     """The residual size of each relation of one kind (and other feature kind, for AGAINST)."""
     Wa = np.matmul(Pa, Fa)
     Wb = np.matmul(Pb, Fb)
@@ -129,32 +140,30 @@ def batched_violations(model: Model, poses: Poses, scale: float, tol: float = 1e
     """What `check.violations` finds, faster; same limit: `tol` times the scale."""
     lim = tol * max(1.0, scale)
     out: list[Violation] = []
-    # every instance pose once, as rows of one array; statements index it
-    pindex = {k: i for i, k in enumerate(poses)}
-    P_all = _stacked(list(poses.values())) if poses else np.zeros((0, 4, 4))
-    sizes = _relation_sizes(model, poses, pindex, P_all) if model.relations else np.zeros(0)
+    sizes = _relation_sizes(model, poses) if model.relations else np.zeros(0)
     for i in np.nonzero(sizes > lim)[0]:
         r = model.relations[int(i)]
         out.append(Violation(r.span.line, r.text, float(sizes[i]), tuple(sorted(set(r.bodies))),
                              tuple((b, r.situation) for b in r.bodies)))
     # bodies that stay put, batched; actions and grasps one by one
     periods = grasp_periods(model)
-    still0: list[int] = []
-    still1: list[int] = []
+    still0: list[np.ndarray] = []
+    still1: list[np.ndarray] = []
     still_meta = []
     for act in model.actions:
         k = act.situation
         moving = set() if act.kind in (ActionKind.GRASP, ActionKind.RELEASE) else moved_together(act.body, k, periods)
         for b in model.bodies:
             if b not in moving:
-                still0.append(pindex[(b, k)])
-                still1.append(pindex[(b, k + 1)])
+                still0.append(poses[(b, k)])
+                still1.append(poses[(b, k + 1)])
                 still_meta.append((act, b))
-    if still0:
-        P0, P1 = P_all[np.array(still0, dtype=np.intp)], P_all[np.array(still1, dtype=np.intp)]
+    for start in range(0, len(still0), _CHUNK):
+        stop = start + _CHUNK
+        P0, P1 = _stacked(still0[start:stop]), _stacked(still1[start:stop])
         s = np.maximum(np.max(np.abs(P1[:, :3, 3] - P0[:, :3, 3]), axis=1), _rot_defect(P0[:, :3, :3], P1[:, :3, :3]))
         for j in np.nonzero(s > lim)[0]:
-            act, b = still_meta[int(j)]
+            act, b = still_meta[start + int(j)]
             out.append(Violation(act.span.line, f"{b} stays put during: {act.text}", float(s[j]), (b,),
                              ((b, act.situation), (b, act.situation + 1))))
     for t in statement_terms(model, relations=False, still=False):
