@@ -29,6 +29,9 @@ def merge(st: State, fix: Link) -> bool:
     else:
         survivor, gone, gone2survivor, back = a, b, b2a, None
     net.remove(fix)
+    # a dead link needs no cycle search (chain_pass skips it): dropping it here lets it go
+    changed = st.changed
+    changed.discard(fix)
     fix_prov = fix.prov
     st.absorbed[gone] = Absorbed(survivor, gone2survivor, fix_prov)
     st.counts["merge"] += 1
@@ -36,6 +39,7 @@ def merge(st: State, fix: Link) -> bool:
     for c in list(adj[gone]):
         moved = links[(gone, c) if gone < c else (c, gone)]
         net.remove(moved)
+        changed.discard(moved)
         prov = Provenance("merge", (moved.prov, fix_prov))
         if moved.a != gone and back is None:
             back = st.inverse(gone2survivor)

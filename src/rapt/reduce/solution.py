@@ -11,7 +11,7 @@ import numpy as np
 from rapt.algebra import Coset, intersect
 from rapt.algebra import relations as rel
 from rapt.diagnostics import Code, Severity, Span
-from rapt.network.graph import Cell, Link
+from rapt.network.graph import NO_LINKS, Cell, Link
 from rapt.network.provenance import Provenance, Source, derived
 from rapt.reduce.state import Conflict, State
 
@@ -76,13 +76,23 @@ def insert_private(st: State, a: int, b: int, coset: Coset, prov: Provenance) ->
         links = st.net.links
         key = (a, b) if a < b else (b, a)
         old = links.get(key)
-        if old is None:
+        if old is None:  # net.put and st.touch, inlined (one call per stated or moved link)
             cell = Cell(coset, prov, [])
             link = Link(a, b, cell)
             cell.links.append(link)
             links[key] = link
-            st.net.connect(a, b)
-            st.touch(link)
+            adj = st.net.adj
+            s = adj[a]
+            if s is NO_LINKS:
+                s = adj[a] = set()
+            s.add(b)
+            s = adj[b]
+            if s is NO_LINKS:
+                s = adj[b] = set()
+            s.add(a)
+            st.changed.add(link)
+            if coset.group._dim == 0:
+                st.merge_queue.append(link)
             return
         _meet(st, old, coset if a == old.a else coset.inverse(), prov)
         return
@@ -160,6 +170,7 @@ def _solve_pair(st: State, old: Link, new: Link) -> None:
     if len(new.cell.links) > 1 and len(old.cell.links) <= 1:
         # the tied link must stay: its cell is shared with other situations
         st.net.remove(old)
+        st.changed.discard(old)
         st.net.put(new)
         keep, drop = new, old
         if new.a != old.a:
