@@ -110,3 +110,17 @@ def test_revolutes_grid_brick() -> None:
     fast, slow = intersect(c1, c2), intersect_general(c1, c2)
     assert_same_intersection(fast, slow)
     assert fast.coset is not None and math.isclose(fast.coset.rep[0, 3], 30.0, abs_tol=1e-9)
+
+
+@MANY
+@given(seed=seeds, mode=st.integers(0, 4))
+def test_revolutes_fast_path_is_the_general_path_to_the_bit(seed: int, mode: int) -> None:
+    """Written in the general path's floating-point order: not just close, the same bits."""
+    rng = np.random.default_rng(seed)
+    c1, c2 = _revolute_pair(rng, mode)
+    fast, slow = intersect(c1, c2), intersect_general(c1, c2)
+    assert fast.violation_linear == slow.violation_linear
+    assert fast.violation_angular == slow.violation_angular
+    assert (fast.coset is None) == (slow.coset is None)
+    if fast.coset is not None and slow.coset is not None:
+        assert np.array_equal(fast.coset.rep, slow.coset.rep)

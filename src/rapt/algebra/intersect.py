@@ -172,13 +172,12 @@ def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None
     g2 = (d10 * p00 + d11 * p01 + d12 * p02) - (d00 * p10 + d01 * p11 + d02 * p12)
     trq = (d00 * p00 + d01 * p01 + d02 * p02) + (d10 * p10 + d11 * p11 + d12 * p12) + (d20 * p20 + d21 * p21 + d22 * p22)
     ang = atan2(0.5 * sqrt(g0 * g0 + g1 * g1 + g2 * g2), 0.5 * (trq - 1.0))
-    # x = V.rot(u, -phi) (td - c2) + c1
-    c, s = cos(-phi), sin(-phi)
-    k = 1.0 - c
+    # x = V.rot(u, -phi) (td - c2) + c1; rot(u, -phi) is P^T to the bit (cos is even, sin
+    # odd, and a - (-b) c is a + b c exactly)
     hx, hy, hz = e0 - qx, e1 - qy, e2 - qz
-    xx = (c + k * ux * ux) * hx + (k * ux * uy - s * uz) * hy + (k * ux * uz + s * uy) * hz + px
-    xy = (k * ux * uy + s * uz) * hx + (c + k * uy * uy) * hy + (k * uy * uz - s * ux) * hz + py
-    xz = (k * ux * uz - s * uy) * hx + (k * uy * uz + s * ux) * hy + (c + k * uz * uz) * hz + pz
+    xx = p00 * hx + p10 * hy + p20 * hz + px
+    xy = p01 * hx + p11 * hy + p21 * hz + py
+    xz = p02 * hx + p12 * hy + p22 * hz + pz
     # xp = V.perp(x, u); t fixed by the perpendicular part when xp is not 0
     sd = xx * ux + xy * uy + xz * uz
     xx, xy, xz = xx - sd * ux, xy - sd * uy, xz - sd * uz

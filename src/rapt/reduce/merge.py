@@ -36,9 +36,14 @@ def merge(st: State, fix: Link) -> bool:
     st.absorbed[gone] = Absorbed(survivor, gone2survivor, fix_prov)
     st.counts["merge"] += 1
     links = net.links
-    for c in list(adj[gone]):
-        moved = links[(gone, c) if gone < c else (c, gone)]
-        net.remove(moved)
+    gone_adj = adj[gone]
+    for c in list(gone_adj):
+        moved = links.pop((gone, c) if gone < c else (c, gone))  # net.remove, inlined
+        gone_adj.discard(c)
+        adj[c].discard(gone)
+        cell_links = moved.cell.links
+        if moved in cell_links:
+            cell_links.remove(moved)
         changed.discard(moved)
         prov = Provenance("merge", (moved.prov, fix_prov))
         if moved.a != gone and back is None:

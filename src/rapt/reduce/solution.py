@@ -106,7 +106,9 @@ def _meet(st: State, old: Link, c_new: Coset, new_prov: Provenance) -> None:
     """_solve_pair(st, old, new) for a new link of its own whose coset, oriented like old,
     is c_new: old is kept (refined) and the new one dropped."""
     st.counts["solution"] += 1
-    res = st.intersect(old.coset, c_new)
+    cell = old.cell
+    own = old.left is None and old.right is None
+    res = st.intersect(cell.coset if own else old.coset, c_new)
     if not res.consistent:
         report_conflict(
             st, f"{st.net.name(old.a)} and {st.net.name(old.b)} cannot be related as stated",
@@ -116,7 +118,6 @@ def _meet(st: State, old: Link, c_new: Coset, new_prov: Provenance) -> None:
     joint = res.coset
     assert joint is not None
     d = joint.group._dim
-    cell = old.cell
     dk = cell.coset.group._dim
     dd = c_new.group._dim
     if d == dk:
@@ -124,7 +125,15 @@ def _meet(st: State, old: Link, c_new: Coset, new_prov: Provenance) -> None:
     elif d == dd:
         _warn_redundant(st, cell.prov)
     if d < dk:
-        refine(st, old, joint, Provenance("solution", (cell.prov, new_prov)))
+        prov = Provenance("solution", (cell.prov, new_prov))
+        if own and len(cell.links) == 1:  # refine(st, old, joint, prov), inlined
+            cell.coset = joint
+            cell.prov = prov
+            st.changed.add(old)
+            if d == 0:
+                st.merge_queue.append(old)
+        else:
+            refine(st, old, joint, prov)
 
 
 def refine(st: State, link: Link, coset: Coset, prov: Provenance) -> None:
