@@ -3,7 +3,9 @@
 The walk composes each node's world coset from its parent's as it goes and drops a
 node's state once its children are walked, and nodes whose world cosets have equal group
 data share one Freedom (one read-only twist basis). The reference here is the plain walk:
-every world coset composed and kept, a fresh Freedom per node.
+every world coset composed and kept, a fresh Freedom per node. The final check stacks
+poses a chunk at a time from references (their bytes joined): it must find what the
+per-statement terms find.
 """
 from __future__ import annotations
 
@@ -21,7 +23,9 @@ from rapt.network.build import build_network
 from rapt.network.graph import WORLD
 from rapt.pipeline import check_source
 from rapt.reduce import reduce_network
+from rapt.solve import batch_check
 from rapt.solve import freedom as F
+from rapt.solve.check import violations
 from rapt.solve.placement import place_nodes
 from rapt.solve.solver import model_scale
 from tests.support.generator import ALL_KINDS, generate
@@ -141,3 +145,43 @@ def test_equal_world_groups_share_one_read_only_freedom():
     spun = [fr for fr in free.values() if fr.dof == 1]
     assert len(spun) == 29 and len({id(fr) for fr in spun}) == 1
     assert not spun[0].twists.flags.writeable
+
+
+def test_stacked_poses_is_the_plain_stack_for_any_array():
+    rng = np.random.default_rng(5)
+    block = rng.normal(size=(6, 4, 4))
+    kinds = [
+        [tf.exp(rng.normal(size=6)) for _ in range(5)],                       # the common case
+        [block[i] for i in range(6)],                                          # views into one block
+        [np.asfortranarray(tf.exp(rng.normal(size=6))) for _ in range(3)],     # not C-contiguous
+        [tf.exp(rng.normal(size=6)).T for _ in range(3)],                      # transposed views
+        [np.arange(16, dtype=np.int64).reshape(4, 4) + i for i in range(3)],   # 128 bytes, not floats
+        [np.eye(4, dtype=np.float32) for _ in range(3)],
+        [tf.exp(rng.normal(size=6)), np.eye(4).T],                             # mixed
+    ]
+    for arrays in kinds:
+        got = batch_check._stacked_poses(arrays)
+        want = batch_check._stacked(arrays)
+        assert got.dtype == want.dtype == np.float64 and got.shape == want.shape
+        assert np.array_equal(got, want)
+
+
+@pytest.mark.parametrize("chunk", [1, 3, 2048])
+def test_final_check_from_pose_references_finds_what_the_terms_find(chunk, monkeypatch):
+    monkeypatch.setattr(batch_check, "_CHUNK", chunk)
+    task = generate(7, 9, kinds=ALL_KINDS, family="mix", situations=3, with_actions=True)
+    model = check_source(task.source).model
+    assert model is not None
+    rng = np.random.default_rng(chunk)
+    poses = dict(task.true_poses)
+    assert batch_check.batched_violations(model, poses, 100.0) == []
+    for key in list(poses)[::3]:
+        T = poses[key].copy()
+        T[:3, 3] += rng.normal(0, 1.0, 3)
+        poses[key] = T
+    got = batch_check.batched_violations(model, poses, 100.0)
+    want = violations(model, poses, 100.0)
+    assert got and sorted((v.line, v.text) for v in got) == sorted((v.line, v.text) for v in want)
+    sizes = {(v.line, v.text): v.size for v in want}
+    for v in got:
+        assert v.size == pytest.approx(sizes[(v.line, v.text)], rel=1e-12, abs=1e-12)
