@@ -4,7 +4,7 @@ The walk composes each node's world coset from its parent's as it goes and drops
 node's state once its children are walked, and nodes whose world cosets have equal group
 data share one Freedom (one read-only twist basis). The reference here is the plain walk:
 every world coset composed and kept, a fresh Freedom per node. The final check stacks
-poses a chunk at a time from references (their bytes joined): it must find what the
+poses a chunk at a time from references: it must find what the
 per-statement terms find.
 """
 from __future__ import annotations
@@ -145,25 +145,6 @@ def test_equal_world_groups_share_one_read_only_freedom():
     spun = [fr for fr in free.values() if fr.dof == 1]
     assert len(spun) == 29 and len({id(fr) for fr in spun}) == 1
     assert not spun[0].twists.flags.writeable
-
-
-def test_stacked_poses_is_the_plain_stack_for_any_array():
-    rng = np.random.default_rng(5)
-    block = rng.normal(size=(6, 4, 4))
-    kinds = [
-        [tf.exp(rng.normal(size=6)) for _ in range(5)],                       # the common case
-        [block[i] for i in range(6)],                                          # views into one block
-        [np.asfortranarray(tf.exp(rng.normal(size=6))) for _ in range(3)],     # not C-contiguous
-        [tf.exp(rng.normal(size=6)).T for _ in range(3)],                      # transposed views
-        [np.arange(16, dtype=np.int64).reshape(4, 4) + i for i in range(3)],   # 128 bytes, not floats
-        [np.eye(4, dtype=np.float32) for _ in range(3)],
-        [tf.exp(rng.normal(size=6)), np.eye(4).T],                             # mixed
-    ]
-    for arrays in kinds:
-        got = batch_check._stacked_poses(arrays)
-        want = batch_check._stacked(arrays)
-        assert got.dtype == want.dtype == np.float64 and got.shape == want.shape
-        assert np.array_equal(got, want)
 
 
 @pytest.mark.parametrize("chunk", [1, 3, 2048])

@@ -33,22 +33,6 @@ def _stacked(arrays: list[np.ndarray]) -> np.ndarray:
     return out if out.ndim == 3 else np.stack(arrays)
 
 
-_F64 = np.dtype(np.float64)
-
-
-def _stacked_poses(poses: list[np.ndarray]) -> np.ndarray:
-    """_stacked for 4x4 float64 poses, from their bytes joined: half the time of np.array,
-    which inspects each one. Anything else (another dtype or shape, a non-contiguous view,
-    which bytes.join refuses) takes the general path."""
-    try:
-        buf = b"".join(poses)  # type: ignore[arg-type]
-    except TypeError:
-        return _stacked(poses)
-    if len(buf) != 128 * len(poses) or not all(P.dtype == _F64 and P.shape == (4, 4) for P in poses):
-        return _stacked(poses)
-    return np.frombuffer(buf, dtype=np.float64).reshape(-1, 4, 4)
-
-
 def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
     rels = model.relations
     n = len(rels)
@@ -57,7 +41,9 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
     # feature frames in F_all (frames of equal geometry are shared arrays: each distinct one
     # is stacked once), and their two poses, as references: the poses are stacked a chunk
     # at a time, never all at once (a copy of every pose, with an index of the keys, was a
-    # third of the check's peak). Keys by id avoid Enum hashing.
+    # third of the check's peak). Not by joining their bytes, though faster: numpy keeps
+    # buffer information on every array exported, 72 B a pose for the rest of its life.
+    # Keys by id avoid Enum hashing.
     groups: dict[object, tuple[Any, ...]] = {}
     features = {name: body.features for name, body in model.bodies.items()}
     frames: list[np.ndarray] = []
@@ -102,7 +88,7 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
             g[5].append(fb.radius or 0.0)
     for start in range(0, len(fix_idx), _CHUNK):
         stop = start + _CHUNK
-        P = _stacked_poses(fix_poses[start:stop])
+        P = _stacked(fix_poses[start:stop])
         size[fix_idx[start:stop]] = np.maximum(np.max(np.abs(P[:, :3, 3]), axis=1),
                                                _rot_defect(np.broadcast_to(np.eye(3), (P.shape[0], 3, 3)),
                                                            P[:, :3, :3]))
@@ -115,8 +101,8 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
         for start in range(0, table.shape[0], _CHUNK):
             stop = start + _CHUNK
             idx, Fa, Fb = table[start:stop].T
-            size[idx] = _group_sizes(kind, other, _stacked_poses(Pa_list[start:stop]), F_all[Fa],
-                                     _stacked_poses(Pb_list[start:stop]), F_all[Fb],
+            size[idx] = _group_sizes(kind, other, _stacked(Pa_list[start:stop]), F_all[Fa],
+                                     _stacked(Pb_list[start:stop]), F_all[Fb],
                                      None if radii is None else radii[start:stop])
     return size
 
@@ -176,7 +162,7 @@ def batched_violations(model: Model, poses: Poses, scale: float, tol: float = 1e
                 still_meta.append((act, b))
     for start in range(0, len(still0), _CHUNK):
         stop = start + _CHUNK
-        P0, P1 = _stacked_poses(still0[start:stop]), _stacked_poses(still1[start:stop])
+        P0, P1 = _stacked(still0[start:stop]), _stacked(still1[start:stop])
         s = np.maximum(np.max(np.abs(P1[:, :3, 3] - P0[:, :3, 3]), axis=1), _rot_defect(P0[:, :3, :3], P1[:, :3, :3]))
         for j in np.nonzero(s > lim)[0]:
             act, b = still_meta[start + int(j)]
