@@ -113,3 +113,28 @@ def test_a_program_with_errors_gives_no_model() -> None:
     diags = Diagnostics()
     assert build_model(parse("B = BODY/\nTERBOD\nFIX / C\n", diags), diags) is None
     assert [d.code.value for d in diags] == ["unknown-body"]
+
+
+def test_references_carry_the_feature_they_name() -> None:
+    # the stages that read every relation's features take FeatureRef.resolved; it must be
+    # the very feature the names give, and not part of the reference's value
+    from pathlib import Path
+
+    from rapt.pipeline import check_source
+
+    root = Path(__file__).resolve().parents[2]
+    programs = sorted((root / "examples").glob("*.rapt")) + sorted((root / "tests" / "data" / "tasks").glob("*.rapt"))
+    seen = 0
+    for path in programs:
+        for keep_tree in (True, False):
+            m = check_source(path.read_text(), path.name, keep_tree=keep_tree).model
+            if m is None:
+                continue
+            refs = [r for rel in m.relations for r in (rel.a, rel.b) if r is not None]
+            refs += [a.feature for a in m.actions if a.feature is not None]
+            for ref in refs:
+                assert ref.resolved is m.bodies[ref.body].features[ref.feature]
+                assert ref == FeatureRef(ref.body, ref.feature) and hash(ref) == hash(FeatureRef(ref.body, ref.feature))
+                assert m.feature(FeatureRef(ref.body, ref.feature)) is ref.resolved
+                seen += 1
+    assert seen > 100

@@ -381,7 +381,7 @@ class ModelBuilder:
                 bad = True
         if bad:
             return None
-        return Relation(s.kind, situation, FeatureRef(fa.body, fa.name), FeatureRef(fb.body, fb.name),
+        return Relation(s.kind, situation, FeatureRef(fa.body, fa.name, fa), FeatureRef(fb.body, fb.name, fb),
                         None, s.span, s.text)
 
     def action(self, s: A.ActionStmt, situation: int, held: dict[tuple[str, str], Span]) -> Action | None:
@@ -420,7 +420,7 @@ class ModelBuilder:
                 self.diags.error(Code.FOREIGN_FEATURE, s.feature.span, action=s.kind.value.split("_")[0],
                                  body=body.name, feature=f.name, owner=f.body)
                 return None
-            ref = FeatureRef(f.body, f.name)
+            ref = FeatureRef(f.body, f.name, f)
         if body is None:
             return None
         amount = s.amount.value if s.amount is not None else None

@@ -73,6 +73,10 @@ class Body:
 class FeatureRef:
     body: str
     feature: str
+    # the Feature named, as the builder found it: the stages that read every relation's
+    # features (network, final check) skip two lookups, one a Python-level FeatureTable
+    # call. Not part of the value; None in a reference made by hand (look it up then).
+    resolved: Feature | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(slots=True, unsafe_hash=True)
@@ -128,4 +132,4 @@ class Model:
     actions: list[Action] = field(default_factory=list)  # actions[i].situation == i
 
     def feature(self, ref: FeatureRef) -> Feature:
-        return self.bodies[ref.body].features[ref.feature]
+        return ref.resolved or self.bodies[ref.body].features[ref.feature]

@@ -141,7 +141,8 @@ def build_network(model: Model) -> Network:
         ra, rb = r.a, r.b
         assert ra is not None and rb is not None
         na, nb = node[(ra.body, r.situation)], node[(rb.body, r.situation)]
-        fa, fb = features[ra.body][ra.feature], features[rb.body][rb.feature]
+        fa = ra.resolved or features[ra.body][ra.feature]
+        fb = rb.resolved or features[rb.body][rb.feature]
         hit = by_id.get((id(r.kind), id(fa.kind), id(fb.kind), id(fa.feature2body), id(fb.feature2body)))
         coset = hit[0] if hit is not None else cosets.get(r, fa, fb)
         if coset is None:

@@ -58,8 +58,8 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
             fix_poses.append(poses[(r.body, r.situation)])  # type: ignore[index]
             continue
         ra, rb = r.a, r.b
-        fa = features[ra.body][ra.feature]  # type: ignore[union-attr]
-        fb = features[rb.body][rb.feature]  # type: ignore[union-attr]
+        fa = ra.resolved or features[ra.body][ra.feature]  # type: ignore[union-attr]
+        fb = rb.resolved or features[rb.body][rb.feature]  # type: ignore[union-attr]
         if kind is AGAINST:
             if fa.kind is not FACE:
                 fa, fb, ra, rb = fb, fa, rb, ra
