@@ -11,7 +11,7 @@ import numpy as np
 from rapt.algebra import Coset, intersect
 from rapt.algebra import relations as rel
 from rapt.diagnostics import Code, Severity, Span
-from rapt.network.graph import NO_LINKS, Cell, Link
+from rapt.network.graph import Cell, Link
 from rapt.network.provenance import Provenance, Source, derived
 from rapt.reduce.state import Conflict, State
 
@@ -76,20 +76,12 @@ def insert_private(st: State, a: int, b: int, coset: Coset, prov: Provenance) ->
         links = st.net.links
         key = (a, b) if a < b else (b, a)
         old = links.get(key)
-        if old is None:  # net.put and st.touch, inlined (one call per stated or moved link)
+        if old is None:  # net.put and st.touch, inlined but for connect (one per stated or moved link)
             cell = Cell(coset, prov, [])
             link = Link(a, b, cell)
             cell.links.append(link)
             links[key] = link
-            adj = st.net.adj
-            s = adj[a]
-            if s is NO_LINKS:
-                s = adj[a] = set()
-            s.add(b)
-            s = adj[b]
-            if s is NO_LINKS:
-                s = adj[b] = set()
-            s.add(a)
+            st.net.connect(a, b)
             st.changed.add(link)
             if coset.group._dim == 0:
                 st.merge_queue.append(link)
