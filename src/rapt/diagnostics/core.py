@@ -1,6 +1,7 @@
 """Spans, diagnostics and the collector that travels through the pipeline."""
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Iterator
@@ -32,7 +33,7 @@ class Span(int):
 
     @staticmethod
     def on_line(line: int) -> int:
-        """The line bits of a span within one line: ``int.__new__(Span, Span.on_line(n) |
+        """The line bits of a span within one line: ``packed_span(Span.on_line(n) |
         column << COLUMN_SHIFT | end_column)`` is ``Span(n, column, n, end_column)``, without
         the checks, for code that makes many spans of a line at once (the parser's fast path)."""
         return (line << (3 * _FIELD)) | (line << _FIELD)
@@ -70,6 +71,12 @@ class Span(int):
     @staticmethod
     def at(line: int, column: int, length: int = 1) -> "Span":
         return Span(line, column, line, column + max(length, 1))
+
+
+# The Span of a packed value, without Span()'s range checks: for code that makes many spans
+# from fields it knows are good (`Span.on_line` bits | column bits). A partial of the C
+# constructor, so no Python-level call.
+packed_span = functools.partial(int.__new__, Span)
 
 
 class Severity(Enum):

@@ -19,7 +19,7 @@ from typing import Iterable
 import numpy as np
 
 from rapt.diagnostics import Code, Diagnostics, Severity, Span
-from rapt.diagnostics.core import COLUMN_SHIFT
+from rapt.diagnostics.core import COLUMN_SHIFT, packed_span
 from rapt.diagnostics.suggest import did_you_mean
 from rapt.model import frames
 from rapt.model.kinds import RELATION_SPECS, ActionKind, FeatureKind, RelationKind
@@ -75,14 +75,7 @@ class ModelBuilder:
 
     # --- taking statements -------------------------------------------------------
     def take(self, s: A.Statement | A.RelationLine) -> None:
-        if type(s) is A.RelationLine:  # the common case first: a one-line relation
-            if self.waiting or not self.ready(s):
-                self.waiting.append(s)
-            else:
-                r = self.relation(s, self.situation)
-                if r is not None:
-                    self.model.relations.append(r)
-        elif isinstance(s, A.BodyDecl):
+        if isinstance(s, A.BodyDecl):
             unique = self.declare(s.name, "body")
             if unique:
                 self.body_order.append(s.name.text)
@@ -200,7 +193,7 @@ class ModelBuilder:
         if made is not None:
             index, template = made
             name = decl.name.text
-            features = tuple(Feature(fname, kind, name, T, radius, _new(Span, Span.on_line(line) | columns))
+            features = tuple(Feature(fname, kind, name, T, radius, packed_span(Span.on_line(line) | columns))
                              for (fname, kind, T, radius, columns), line in zip(template, decl.features.lines))
             return Body(name, FeatureTable(index, features), decl.name.span)
         reported = len(self.diags.items)
@@ -444,10 +437,6 @@ def _carries(held: dict[tuple[str, str], Span], carrier: str, target: str) -> bo
 def _shapes(decl: A.BodyDecl) -> tuple[A.LineShape, ...] | None:
     features = decl.features
     return features.shapes if type(features) is A.Features else None
-
-
-# int.__new__(Span, Span.on_line(line) | column bits): a Span of one line without the checks
-_new = int.__new__
 
 
 def _span(v: A.Vec) -> Span:

@@ -24,7 +24,7 @@ from enum import Enum
 from typing import Iterable, Iterator, Protocol, Sequence, Union, overload
 
 from rapt.diagnostics import Span
-from rapt.diagnostics.core import COLUMN_SHIFT
+from rapt.diagnostics.core import COLUMN_SHIFT, packed_span
 from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
 
 NO_SPAN = Span(0, 0, 0, 0)
@@ -210,9 +210,9 @@ class RelationLine:
 
     def _ref(self, feature: str, body: str, fs: int, fe: int, bs: int, be: int) -> FeatureRef:
         at = self._at
-        return FeatureRef(Name(feature, _new_span(Span, at + (fs << COLUMN_SHIFT | fe))),
-                          Name(body, _new_span(Span, at + (bs << COLUMN_SHIFT | be))),
-                          _new_span(Span, at + (fs << COLUMN_SHIFT | be)))
+        return FeatureRef(Name(feature, packed_span(at + (fs << COLUMN_SHIFT | fe))),
+                          Name(body, packed_span(at + (bs << COLUMN_SHIFT | be))),
+                          packed_span(at + (fs << COLUMN_SHIFT | be)))
 
     @property
     def a(self) -> FeatureRef:
@@ -227,9 +227,6 @@ class RelationLine:
 
     def __repr__(self) -> str:
         return f"RelationLine({self.parsed()!r})"
-
-
-_new_span = int.__new__
 
 
 @dataclass(slots=True, unsafe_hash=True)

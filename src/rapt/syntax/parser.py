@@ -16,10 +16,10 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Iterator, Union
+from typing import Iterator, Union, cast
 
 from rapt.diagnostics import Code, Diagnostics, Span
-from rapt.diagnostics.core import COLUMN_SHIFT
+from rapt.diagnostics.core import COLUMN_SHIFT, packed_span
 from rapt.diagnostics.suggest import did_you_mean
 from rapt.model.kinds import ActionKind, FeatureKind, RelationKind
 from rapt.syntax import ast as A
@@ -402,12 +402,10 @@ def _head(node: A.RelationStmt | A.RelationLine) -> tuple[str, Span]:
     return word, Span(span.line, span.column, span.line, span.column + len(word))
 
 
-# The fast path makes five or more spans per line: int.__new__(Span, line bits | column
-# bits) (see Span.on_line) is the same Span without Span()'s Python-level checks.
-_new = int.__new__
+# The fast path makes five or more spans per line, each by packed_span (no range checks).
 def _regs_on(line: int) -> int:
     """Line bits for spans from a match's 0-based (start, end): with them,
-    ``_new(Span, _regs_on(n) + (start << COLUMN_SHIFT | end))`` is Span(n, start + 1, n, end + 1)."""
+    ``packed_span(_regs_on(n) + (start << COLUMN_SHIFT | end))`` is Span(n, start + 1, n, end + 1)."""
     return Span.on_line(line) + (1 << COLUMN_SHIFT) + 1
 
 
@@ -441,12 +439,12 @@ class _FeatureLine:
         at = Span.on_line(line)
         direction = radius = None
         if d:
-            direction = A.Triple(v[3], v[4], v[5], _new(Span, at | d))
+            direction = A.Triple(v[3], v[4], v[5], packed_span(at | d))
             if r:
-                radius = A.Number(v[6], _new(Span, at | r))
-        return A.FeatureDecl(A.Name(self.name, _new(Span, at | n)), self.kind,
-                             A.Triple(v[0], v[1], v[2], _new(Span, at | p)),
-                             direction, radius, None, _new(Span, at | s), self.text)
+                radius = A.Number(v[6], packed_span(at | r))
+        return A.FeatureDecl(A.Name(self.name, packed_span(at | n)), self.kind,
+                             A.Triple(v[0], v[1], v[2], packed_span(at | p)),
+                             direction, radius, None, packed_span(at | s), self.text)
 
 
 class _TerbodLine:
@@ -456,7 +454,7 @@ class _TerbodLine:
         self.cols = cols
 
     def at(self, line: int) -> _Terbod:
-        return _Terbod(_new(Span, Span.on_line(line) | self.cols[0] << COLUMN_SHIFT | self.cols[1]))
+        return _Terbod(packed_span(Span.on_line(line) | self.cols[0] << COLUMN_SHIFT | self.cols[1]))
 
 
 def _feature_line(content: str) -> _FeatureLine | None:
@@ -533,8 +531,8 @@ class _FastLines:
                 return None
             s1, e1 = m.span(1)
             at = _regs_on(line)
-            span = _new(Span, at + (s1 << COLUMN_SHIFT | m.end(m.lastindex)))  # type: ignore[arg-type]
-            return _BodyHeader(A.Name(name, _new(Span, at + (s1 << COLUMN_SHIFT | e1))), span, content.strip())
+            span = packed_span(at + (s1 << COLUMN_SHIFT | m.end(m.lastindex)))  # type: ignore[arg-type]
+            return _BodyHeader(A.Name(name, packed_span(at + (s1 << COLUMN_SHIFT | e1))), span, content.strip())
         m = _FIX_BODY_RE.match(content)
         if m is not None:
             name = m.group(2).upper()
@@ -557,7 +555,7 @@ def _relation(m: re.Match[str], content: str, line: int) -> A.RelationLine | Non
     if f1 in RESERVED or b1 in RESERVED or f2 in RESERVED or b2 in RESERVED:
         return None
     at = _regs_on(line)
-    return A.RelationLine(RELATION_HEADS[up[hs:he]], (f1, b1, f2, b2), _new(Span, at + (hs << COLUMN_SHIFT | e7)),
+    return A.RelationLine(RELATION_HEADS[up[hs:he]], (f1, b1, f2, b2), packed_span(at + (hs << COLUMN_SHIFT | e7)),
                           content.strip(), at, (s2, e2, s4, e4, s5, e5, s7, e7))
 
 
@@ -590,7 +588,7 @@ def parse(source: str, diags: Diagnostics) -> A.Program:
     ['BodyDecl', 'RelationStmt']
     """
     reader = StatementReader(source, diags)
-    statements = tuple(s.parsed() if isinstance(s, A.RelationLine) else s for s in reader)  # none: not compact
+    statements = cast("tuple[A.Statement, ...]", tuple(reader))  # not compact: no RelationLine comes
     return A.Program(statements, reader.fini, reader.span)
 
 
