@@ -27,11 +27,11 @@ def pose_list(P: np.ndarray) -> list[list[float]]:
     return [pose_row(row) for row in P.tolist()]
 
 
-def to_dict(solved: "Solved", *, situations: bool = True) -> dict[str, Any]:
-    """The output as plain values; with `situations` False that list is left empty."""
+def to_dict(solved: "Solved") -> dict[str, Any]:
+    """The output as plain values."""
     sol = solved.solution
-    situations_out: list[dict[str, Any]] = []
-    if situations and sol is not None and not solved.diagnostics.has_errors:
+    situations: list[dict[str, Any]] = []
+    if sol is not None and not solved.diagnostics.has_errors:
         for s in sol.situations:
             bodies = {}
             for name, p in s.bodies.items():
@@ -41,9 +41,14 @@ def to_dict(solved: "Solved", *, situations: bool = True) -> dict[str, Any]:
                     "freedom": p.freedom,
                     "method": p.method.value,
                 }
-            situations_out.append({"index": s.index, "name": s.name, "bodies": bodies})
+            situations.append({"index": s.index, "name": s.name, "bodies": bodies})
+    return {"situations": situations, **_after_situations(solved)}
+
+
+def _after_situations(solved: "Solved") -> dict[str, Any]:
+    """The keys that follow "situations", in their order."""
+    sol = solved.solution
     out: dict[str, Any] = {
-        "situations": situations_out,
         "diagnostics": [d.to_json() for d in solved.diagnostics.sorted()],
         "timing": {k: solved.timing.get(k, 0.0) for k in ("parse_s", "check_s", "solve_s", "total_s")},
     }
@@ -62,11 +67,9 @@ def to_json_text(solved: "Solved") -> str:
     The same text as `_emit(to_dict(solved))` (tested), but the situations, nearly all of
     the output, are written straight from the placements: no dictionary per body, and a
     pose row that occurs again (an axis row of a rotation, the last row) is formatted once."""
-    rest = to_dict(solved, situations=False)
-    del rest["situations"]
     out: list[str] = ['{\n "situations": ']
     _situations(solved, out)
-    for key, item in rest.items():
+    for key, item in _after_situations(solved).items():
         out.append(",\n " + _encode_str(key) + ": ")
         _emit(item, 1, out)
     out.append("\n}")
