@@ -124,7 +124,6 @@ def build_network(model: Model) -> Network:
     stated = net.stated
     add = stated.append
     cosets = _CosetCache()
-    by_id = cosets.by_id
     features = {name: body.features for name, body in model.bodies.items()}
     FIX_BODY = RelationKind.FIX_BODY
     # links that hold at the identity share one coset object (cosets are immutable values)
@@ -143,8 +142,7 @@ def build_network(model: Model) -> Network:
         na, nb = node[(ra.body, r.situation)], node[(rb.body, r.situation)]
         fa = ra.resolved or features[ra.body][ra.feature]
         fb = rb.resolved or features[rb.body][rb.feature]
-        hit = by_id.get((id(r.kind), id(fa.kind), id(fb.kind), id(fa.feature2body), id(fb.feature2body)))
-        coset = hit[0] if hit is not None else cosets.get(r, fa, fb)
+        coset = cosets.get(r, fa, fb)
         if coset is None:
             net.non_coset.append(NonCoset(i, na, nb, prov.source))  # type: ignore[arg-type]
         else:
