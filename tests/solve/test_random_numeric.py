@@ -17,31 +17,11 @@ from rapt.pipeline import solve_source
 from rapt.solve.numeric import ACCEPT_TOL
 from tests.support import oracle
 from tests.support.generator import ALL_KINDS, NONCOSET_KINDS, generate
-
-
-def _poses(solution):
-    return {(b, s.index): p.pose for s in solution.situations for b, p in s.bodies.items()}
+from tests.support.solved import assert_task_solved, solution_poses
 
 
 def _check(task):
-    solved = solve_source(task.source)
-    errors = [d.message for d in solved.diagnostics.errors]
-    assert not errors, errors
-    sol = solved.solution
-    assert sol is not None and sol.complete, sol.residue if sol else None
-    poses = _poses(sol)
-    oracle.assert_all_hold(solved.model, poses, tol=1e-9)
-    L = max(1.0, oracle.length_scale(solved.model))
-    worst, where = oracle.max_residual(solved.model, poses)
-    assert worst <= ACCEPT_TOL * L, (worst, where)
-    jac = oracle.dof_by_jacobian(solved.model, poses)
-    for key, d in jac.items():
-        assert sol.dof(*key) == d, (key, sol.dof(*key), d, sol.placement(*key).freedom)
-    for key, d in task.expected_dof.items():
-        assert sol.dof(*key) == d, (key, sol.dof(*key), d)
-    for key in task.unique:
-        np.testing.assert_allclose(poses[key], task.true_poses[key], atol=1e-7, err_msg=str(key))
-    return sol
+    return assert_task_solved(task, complete=True, residual_tol=ACCEPT_TOL)
 
 
 def _uses_numeric(sol) -> bool:
@@ -116,7 +96,7 @@ def test_two_hundred_body_assembly_with_non_coset_relations():
     assert not solved.diagnostics.errors
     sol = solved.solution
     assert sol is not None and _uses_numeric(sol)
-    poses = _poses(sol)
+    poses = solution_poses(sol)
     oracle.assert_all_hold(solved.model, poses, tol=1e-9)
     for key in task.unique:
         np.testing.assert_allclose(poses[key], task.true_poses[key], atol=1e-7)

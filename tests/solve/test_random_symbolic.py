@@ -12,33 +12,13 @@ import pytest
 from rapt.pipeline import solve_source
 from tests.support import oracle
 from tests.support.generator import chain_task, generate
+from tests.support.solved import assert_task_solved, solution_poses
 
 SEEDS = range(12)
 
 
-def _poses(solution):
-    return {(b, s.index): p.pose for s in solution.situations for b, p in s.bodies.items()}
-
-
 def _check(task, *, symbolic_only: bool):
-    solved = solve_source(task.source)
-    errors = [d.message for d in solved.diagnostics.errors]
-    assert not errors, errors
-    sol = solved.solution
-    assert sol is not None
-    if symbolic_only:
-        assert sol.complete, sol.residue
-        assert {p.method.value for s in sol.situations for p in s.bodies.values()} == {"symbolic"}
-    poses = _poses(sol)
-    oracle.assert_all_hold(solved.model, poses, tol=1e-9)
-    jac = oracle.dof_by_jacobian(solved.model, poses)
-    for key, d in jac.items():
-        assert sol.dof(*key) == d, (key, sol.dof(*key), d, sol.placement(*key).freedom)
-    for key, d in task.expected_dof.items():
-        assert sol.dof(*key) == d, (key, sol.dof(*key), d)
-    for key in task.unique:
-        np.testing.assert_allclose(poses[key], task.true_poses[key], atol=1e-7)
-    return sol
+    return assert_task_solved(task, complete=symbolic_only, symbolic_only=symbolic_only)
 
 
 @pytest.mark.parametrize("seed", SEEDS)
@@ -77,7 +57,7 @@ def test_thousand_body_chain_solves_fully_symbolically():
     for key, pose in task.true_poses.items():
         assert sol.dof(*key) == 0
         np.testing.assert_allclose(sol.pose(*key), pose, atol=1e-7)
-    oracle.assert_all_hold(solved.model, _poses(sol), tol=1e-9)
+    oracle.assert_all_hold(solved.model, solution_poses(sol), tol=1e-9)
 
 
 @pytest.mark.parametrize("seed", range(10))
