@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from math import atan2, cos, remainder, sin, sqrt
+from math import atan2, remainder, sqrt
 
 import numpy as np
 
@@ -117,7 +117,8 @@ def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None
     axial and the perpendicular parts both active) and no screw turns to pick.
     """
     H1, H2 = c1.group, c2.group
-    ux, uy, uz = H1._u
+    u = H1._u
+    ux, uy, uz = u
     vx, vy, vz = H2._u
     ang_tol, lin_tol = tol.angular, tol.linear
     # V.parallel(u, u2)
@@ -137,7 +138,7 @@ def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None
     if sqrt(wx * wx + wy * wy + wz * wz) > lin_tol:
         Kg: Subgroup = _IDENTITY
     else:
-        Kg = rotation_group(H1._u, V.add(H1.screw_offset, V.ZERO), _L0, tol)
+        Kg = rotation_group(u, V.add(H1.screw_offset, V.ZERO), _L0, tol)
     (a00, a01, a02, t10, a10, a11, a12, t11, a20, a21, a22, t12,
      _, _, _, _) = c1.rep.ravel().tolist()
     (x0, y0, z0, t20, x1, y1, z1, t21, x2, y2, z2, t22,
@@ -162,11 +163,7 @@ def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None
     m2 = d20 * ux + d21 * uy + d22 * uz
     phi = atan2(ux * (d21 - d12) + uy * (d02 - d20) + uz * (d10 - d01), tr - (ux * m0 + uy * m1 + uz * m2))
     # P = V.rot(u, phi); ang = V.angle_between(P, Rd) = V.angle(Rd P^T)
-    c, s = cos(phi), sin(phi)
-    k = 1.0 - c
-    p00, p01, p02 = c + k * ux * ux, k * ux * uy - s * uz, k * ux * uz + s * uy
-    p10, p11, p12 = k * ux * uy + s * uz, c + k * uy * uy, k * uy * uz - s * ux
-    p20, p21, p22 = k * ux * uz - s * uy, k * uy * uz + s * ux, c + k * uz * uz
+    (p00, p01, p02), (p10, p11, p12), (p20, p21, p22) = V.rot(u, phi)
     g0 = (d20 * p10 + d21 * p11 + d22 * p12) - (d10 * p20 + d11 * p21 + d12 * p22)
     g1 = (d00 * p20 + d01 * p21 + d02 * p22) - (d20 * p00 + d21 * p01 + d22 * p02)
     g2 = (d10 * p00 + d11 * p01 + d12 * p02) - (d00 * p10 + d01 * p11 + d02 * p12)
@@ -191,17 +188,8 @@ def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None
         t = atan2(ux * cx + uy * cy + uz * cz,
                   (xx * yx + xy * yy + xz * yz) - (xx * ux + xy * uy + xz * uz) * (yx * ux + yy * uy + yz * uz))
     # r1 = V.rot(u, t), r2 = V.rot(u, remainder(t - phi, 2 pi))
-    c, s = cos(t), sin(t)
-    k = 1.0 - c
-    r00, r01, r02 = c + k * ux * ux, k * ux * uy - s * uz, k * ux * uz + s * uy
-    r10, r11, r12 = k * ux * uy + s * uz, c + k * uy * uy, k * uy * uz - s * ux
-    r20, r21, r22 = k * ux * uz - s * uy, k * uy * uz + s * ux, c + k * uz * uz
-    t2 = remainder(t - phi, TWO_PI)
-    c, s = cos(t2), sin(t2)
-    k = 1.0 - c
-    q00, q01, q02 = c + k * ux * ux, k * ux * uy - s * uz, k * ux * uz + s * uy
-    q10, q11, q12 = k * ux * uy + s * uz, c + k * uy * uy, k * uy * uz - s * ux
-    q20, q21, q22 = k * ux * uz - s * uy, k * uy * uz + s * ux, c + k * uz * uz
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = V.rot(u, t)
+    (q00, q01, q02), (q10, q11, q12), (q20, q21, q22) = V.rot(u, remainder(t - phi, TWO_PI))
     # off = (I - r) c for each side (0 for an axis through the origin)
     if c1p == ZERO:
         o0 = o1 = o2 = 0.0
