@@ -103,7 +103,6 @@ _L0: Subspace = (0, V.ZERO)
 _new = object.__new__
 _fromiter = np.fromiter
 _FLOAT = np.dtype(float)
-ZERO = V.ZERO
 TWO_PI = V.TWO_PI
 
 
@@ -111,8 +110,9 @@ def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None
     """intersect for two revolute cosets (kind R) about parallel axes; None when the axes
     are not parallel (the general path then applies).
 
-    The general path specialised, step for step and in the same floating-point order (the
-    _vec helpers written out): no translations (L1 = L2 = 0) and no pitch, so H1 ∩ H2 is
+    The general path specialised, step for step and in the same floating-point order (its
+    rotations and offsets by the same helpers, the rest of the _vec arithmetic written out
+    in scalars): no translations (L1 = L2 = 0) and no pitch, so H1 ∩ H2 is
     R (the same axis) or E, and solve() is _family's parallel case with L1 + L2 = 0 (the
     axial and the perpendicular parts both active) and no screw turns to pick.
     """
@@ -188,21 +188,13 @@ def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None
         t = atan2(ux * cx + uy * cy + uz * cz,
                   (xx * yx + xy * yy + xz * yz) - (xx * ux + xy * uy + xz * uz) * (yx * ux + yy * uy + yz * uz))
     # r1 = V.rot(u, t), r2 = V.rot(u, remainder(t - phi, 2 pi))
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = V.rot(u, t)
-    (q00, q01, q02), (q10, q11, q12), (q20, q21, q22) = V.rot(u, remainder(t - phi, TWO_PI))
+    t2 = remainder(t - phi, TWO_PI)
+    r1, r2 = V.rot(u, t), V.rot(u, t2)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r1
+    (q00, q01, q02), (q10, q11, q12), (q20, q21, q22) = r2
     # off = (I - r) c for each side (0 for an axis through the origin)
-    if c1p == ZERO:
-        o0 = o1 = o2 = 0.0
-    else:
-        o0 = px - (r00 * px + r01 * py + r02 * pz)
-        o1 = py - (r10 * px + r11 * py + r12 * pz)
-        o2 = pz - (r20 * px + r21 * py + r22 * pz)
-    if c2p == ZERO:
-        f0 = f1 = f2 = 0.0
-    else:
-        f0 = qx - (q00 * qx + q01 * qy + q02 * qz)
-        f1 = qy - (q10 * qx + q11 * qy + q12 * qz)
-        f2 = qz - (q20 * qx + q21 * qy + q22 * qz)
+    o0, o1, o2 = _offset(H1, r1, t)
+    f0, f1, f2 = _offset(H2, r2, t2)
     # the remainder r2 td - off1 + off2: L1 + L2 = 0 keeps all of it
     e0, e1, e2 = (q00 * e0 + q01 * e1 + q02 * e2) - o0 + f0, (q10 * e0 + q11 * e1 + q12 * e2) - o1 + f1, \
         (q20 * e0 + q21 * e1 + q22 * e2) - o2 + f2
