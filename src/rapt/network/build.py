@@ -33,13 +33,13 @@ class _CosetCache:
     __slots__ = ("by_id", "by_value")
 
     def __init__(self) -> None:
-        self.by_id: dict[tuple[int, ...], tuple[object, object, object]] = {}
+        self.by_id: dict[tuple[object, ...], tuple[object, object, object]] = {}
         self.by_value: dict[tuple[object, ...], object] = {}
 
     def get(self, r: Relation, fa: Feature, fb: Feature):  # -> Coset | None
         A, B = fa.feature2body, fb.feature2body
         ka, kb = fa.kind, fb.kind
-        key = (id(r.kind), id(ka), id(kb), id(A), id(B))
+        key = (r.kind, ka, kb, id(A), id(B))  # the kinds hash by identity (rapt.model.kinds)
         hit = self.by_id.get(key)
         if hit is None:
             vkey = (r.kind, ka, kb, A.tobytes(), B.tobytes())

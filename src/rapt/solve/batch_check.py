@@ -43,7 +43,6 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
     # at a time, never all at once (a copy of every pose, with an index of the keys, was a
     # third of the check's peak). Not by joining their bytes, though faster: numpy keeps
     # buffer information on every array exported, 72 B a pose for the rest of its life.
-    # Keys by id avoid Enum hashing.
     groups: dict[object, tuple[Any, ...]] = {}
     features = {name: body.features for name, body in model.bodies.items()}
     frames: list[np.ndarray] = []
@@ -63,9 +62,9 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
         if kind is AGAINST:
             if fa.kind is not FACE:
                 fa, fb, ra, rb = fb, fa, rb, ra
-            key: object = (id(kind), id(fb.kind))
+            key: object = (kind, fb.kind)
         else:
-            key = id(kind)
+            key = kind
         g = groups.get(key)
         if g is None:
             other = fb.kind if kind is AGAINST else None
