@@ -162,12 +162,13 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
         parent = parent_of[node]
         link = net.link(parent, node)
         assert link is not None
+        local = coset_from(link, parent)
         if parent in linear or parent in below_linear:
             below_linear.add(node)
             wc = None
         else:
             wp = world[parent]
-            wc = None if wp is None else compose_cosets(wp, coset_from(link, parent), tol).coset
+            wc = None if wp is None else compose_cosets(wp, local, tol).coset
         if node in children:  # its children read it
             world[node] = wc
         if wc is not None:
@@ -176,7 +177,6 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
                 span[node] = fr.twists
             walked(node)
             continue
-        local = link.coset_from(parent)
         # not one coset: generic rank of the product at a random point
         Sx = sample_of(parent)
         h = local.group.element(uniform(local.dim))
