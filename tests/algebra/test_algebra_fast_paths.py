@@ -124,3 +124,16 @@ def test_revolutes_fast_path_is_the_general_path_to_the_bit(seed: int, mode: int
     assert (fast.coset is None) == (slow.coset is None)
     if fast.coset is not None and slow.coset is not None:
         assert np.array_equal(fast.coset.rep, slow.coset.rep)
+
+
+def test_subgroup_kinds_hash_as_keys_by_identity() -> None:
+    # SubgroupKind hashes by identity (in C): every way of reaching a member finds its entry
+    import copy
+    import pickle
+
+    from rapt.algebra.subgroups import SubgroupKind
+
+    table = {k: k.value for k in SubgroupKind}
+    for k in SubgroupKind:
+        for same in (SubgroupKind(k.value), SubgroupKind[k.name], pickle.loads(pickle.dumps(k)), copy.deepcopy(k)):
+            assert same is k and table[same] == k.value and hash(same) == hash(k)

@@ -44,6 +44,10 @@ class SubgroupKind(Enum):
     X = "X"
     D = "D"
 
+    # a member hashes by identity, in C (members are singletons compared by identity):
+    # Enum's own __hash__ is a Python-level call, too dear on the inner loop's lookups
+    __hash__ = object.__hash__
+
 
 K = SubgroupKind
 # (rotation dimension, translation-subspace dimension) per kind; dim = rot + trans except
@@ -127,8 +131,6 @@ def project_onto(L: Subspace, x: Vec) -> Vec:
 _KIND_DATA: dict[SubgroupKind, tuple[int, int, int, bool, bool, bool]] = {
     k: (ROT_DIM[k], L_DIM[k], DIM[k], k in HAS_DIRECTION, k in HAS_POINT, k in HAS_PITCH) for k in K
 }
-# the same, keyed by id: an Enum member's hash is a Python-level call, too dear in the inner loop
-_KIND_DATA_BY_ID: dict[int, tuple[int, int, int, bool, bool, bool]] = {id(k): v for k, v in _KIND_DATA.items()}
 
 
 @dataclass(frozen=True, eq=False, init=False)
@@ -173,7 +175,7 @@ class Subgroup:
                   pitch if has_pitch else 0.0)
 
     def _set(self, kind: SubgroupKind, u: Vec, c: Vec, pitch: float) -> None:
-        rd, ld, dim, _, _, _ = _KIND_DATA_BY_ID[id(kind)]
+        rd, ld, dim, _, _, _ = _KIND_DATA[kind]
         L = (ld, u if ld == 1 or ld == 2 else V.ZERO)
         # Frozen only blocks __setattr__; filling __dict__ directly is the cheap way in.
         self.__dict__.update(kind=kind, pitch=pitch, _u=u, _c=c, _rd=rd, _ld=ld, _dim=dim, _L=L)
@@ -289,7 +291,7 @@ class Subgroup:
         kind = self.kind
         if kind is K.E or kind is K.D or kind is K.T:  # invariant under conjugation
             return self
-        _, _, _, has_dir, has_point, _ = _KIND_DATA_BY_ID[id(kind)]
+        _, _, _, has_dir, has_point, _ = _KIND_DATA[kind]
         u = V.matvec(R, self._u) if has_dir else V.ZERO
         c = V.add(V.matvec(R, self._c), t) if has_point else V.ZERO
         return Subgroup._fast(kind, u, c, self.pitch)
@@ -301,7 +303,7 @@ class Subgroup:
             return self
         # _conjugate(*split(g)), inlined: the same products in the same order
         r0, r1, r2, t0, r3, r4, r5, t1, r6, r7, r8, t2, _, _, _, _ = g.ravel().tolist()
-        _, _, _, has_dir, has_point, _ = _KIND_DATA_BY_ID[id(kind)]
+        _, _, _, has_dir, has_point, _ = _KIND_DATA[kind]
         if has_dir:
             x, y, z = self._u
             u = (r0 * x + r1 * y + r2 * z, r3 * x + r4 * y + r5 * z, r6 * x + r7 * y + r8 * z)
