@@ -145,7 +145,7 @@ class Subgroup:
     pitch: float
     _u: Vec = field(repr=False)
     _c: Vec = field(repr=False)
-    # per-kind structure cached on the instance: the inner loop then avoids Enum hashing
+    # per-kind structure cached on the instance: the inner loop reads attributes, no table lookups
     _rd: int = field(repr=False)
     _ld: int = field(repr=False)
     _dim: int = field(repr=False)

@@ -517,7 +517,7 @@ def _incremental(group: Group, rng: np.random.Generator, starts: int) -> list[np
                 if f.error < best.error:
                     best = f
             if best.ok or len(ids) == len(placed):
-                for i, P in zip(sorted(ids), best.roots):
+                for i, P in zip(order_ids, best.roots):
                     current[i] = P
                 break
             depth *= 2
