@@ -12,6 +12,7 @@ from typing import Iterator
 
 from rapt.algebra.tolerance import DEFAULT_TOL
 from rapt.diagnostics import Diagnostics
+from rapt.diagnostics import codes as msg
 from rapt.model import Model
 from rapt.model.check import check_model, stream_model
 from rapt.network.build import build_network
@@ -112,6 +113,10 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
     if diags.has_errors:
         return None
     report_residue(solution, residue, model, diags)
+    if not options.numeric and not solution.complete:
+        # the caller turned the numeric back end off: what it would have finished is not
+        # solved, and saying so is an error (the solution is still returned, marked)
+        diags.error(msg.NOT_SOLVED_WITHOUT_NUMERIC, None, count=len(solution.residue))
     solution.actions = action_amounts(model, solution)
     return solution
 

@@ -157,4 +157,8 @@ def random_kind_pair_data(k1: SubgroupKind, k2: SubgroupKind, mode: int,
         H2 = Subgroup(k2, perp_unit(rng, u), c, H2.pitch)
     elif mode == 5:
         H2 = Subgroup(k2, u, c + 10.0 * perp_unit(rng, u), H2.pitch)
+    if 0.0 < abs(H2.pitch - H1.pitch) < 0.2:
+        # nearly equal pitches are a degenerate case in all but name: the numerical rank
+        # of the product would depend on the step of the finite difference
+        H2 = Subgroup(k2, H2.direction, H2.point, H1.pitch + 0.5)
     return H1, H2

@@ -65,3 +65,10 @@ def test_branches_complete_only_where_proved(tmp_path: Path) -> None:
     code, out, _ = run("solve", str(ROOT / "examples" / "pin_against_wall.rapt"), "--format", "json")
     doc = json.loads(out)
     assert doc["branches"] == 2 and doc["branches_complete"] is False
+
+
+def test_no_numeric_that_leaves_residue_exits_1_saying_so() -> None:
+    code, _, err = run("solve", str(ROOT / "examples" / "cylinder_on_table.rapt"), "--no-numeric")
+    assert code == 1 and "--no-numeric turned off" in err and "[unresolved]" in err
+    code, out, _ = run("solve", str(ROOT / "examples" / "peg_in_hole.rapt"), "--no-numeric")
+    assert code == 0 and "situation 0" in out

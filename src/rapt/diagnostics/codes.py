@@ -285,6 +285,11 @@ LEAST_VIOLATION = Text("{size} {unit}")
 LEAST_VIOLATION_AT = Text("{size} {unit} at line {line}")
 INVOLVED = Text("involved: {statement}")
 REDUNDANT = Message("{statement} is redundant: the other relations already imply it", C.REDUNDANT)
+NOT_SOLVED_WITHOUT_NUMERIC = Message("not solved: {count} statement(s) of the residue need the numeric back end, "
+                                     "which --no-numeric turned off", C.UNRESOLVED)
+# the residue, in words (JSON "residue", text "not solved (residue)")
+RESIDUE_AFTER_SYMBOLIC = Text("line {line}: {statement} does not hold after the symbolic stage (off by {size})")
+RESIDUE_NOT_A_COSET = Text("line {line}: {statement} is not a coset relation (needs the numeric back end)")
 UNRESOLVED_AFTER_SYMBOLIC = Message("{statement} does not hold after the symbolic stage (off by {size}); not solved",
                                     C.UNRESOLVED)
 UNRESOLVED_NOT_A_COSET = Message("{statement} is not a coset relation; left to the numeric back end, not solved",

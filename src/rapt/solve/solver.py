@@ -6,7 +6,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rapt.algebra.tolerance import Tolerance
-from rapt.diagnostics import Code, Diagnostics, Span
+from rapt.diagnostics import Diagnostics, Span
+from rapt.diagnostics import codes as msg
 from rapt.model import Model
 from rapt.network.graph import WORLD, Network
 from rapt.reduce import Reduction
@@ -120,10 +121,10 @@ def solve_symbolic(
     for v in bad:
         if v.line in non_coset_lines:
             continue  # said below, once
-        solution.residue.append(f"line {v.line}: {v.text} does not hold after the symbolic stage (off by {v.size:.3g})")
+        solution.residue.append(msg.RESIDUE_AFTER_SYMBOLIC.format(line=v.line, statement=v.text, size=f"{v.size:.3g}"))
     for i in residue.non_coset:
         r = model.relations[i]
-        solution.residue.append(f"line {r.span.line}: {r.text} is not a coset relation (needs the numeric back end)")
+        solution.residue.append(msg.RESIDUE_NOT_A_COSET.format(line=r.span.line, statement=r.text))
     if explain is not None:
         from rapt.solve.explain import explanations
 
@@ -177,8 +178,7 @@ def report_residue(solution: Solution, residue: Residue, model: Model, diags: Di
     for v in residue.statements:
         if v.line in non_coset_lines:
             continue
-        diags.warning(Code.UNRESOLVED, Span.at(v.line, 1),
-                      message=f"{v.text} does not hold after the symbolic stage (off by {v.size:.3g}); not solved")
+        diags.warning(msg.UNRESOLVED_AFTER_SYMBOLIC, Span.at(v.line, 1), statement=v.text, size=f"{v.size:.3g}")
     for i in residue.non_coset:
         r = model.relations[i]
-        diags.warning(Code.UNRESOLVED, r.span, message=f"{r.text} is not a coset relation; left to the numeric back end, not solved")
+        diags.warning(msg.UNRESOLVED_NOT_A_COSET, r.span, statement=r.text)
