@@ -85,9 +85,9 @@ def _general_pair(st, old, new):  # type: ignore[no-untyped-def]
         keep, drop = new, old
         if new.a != old.a:
             joint = joint.inverse()
-    d = joint.group._dim
-    dk = keep.cell.coset.group._dim
-    dd = drop.cell.coset.group._dim
+    d = joint.group.dim
+    dk = keep.cell.coset.group.dim
+    dd = drop.cell.coset.group.dim
     if d == dk and d == dd:
         solution._warn_redundant(st, new.prov)
     elif d == dk:

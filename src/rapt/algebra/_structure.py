@@ -157,7 +157,7 @@ def _invariant(L: Subspace, u: Vec, tol: Tolerance) -> bool:
 def intersect_subgroups(H1: Subgroup, H2: Subgroup, tol: Tolerance) -> Subgroup:
     """H1 ∩ H2 (identity component)."""
     r1, r2 = H1.rot_dim, H2.rot_dim
-    L1, L2 = H1._L, H2._L
+    L1, L2 = H1.translations, H2.translations
     L = sub_intersect(L1, L2, tol)
     if r1 == 0 or r2 == 0:
         return translation_group(L)
@@ -192,7 +192,7 @@ def intersect_subgroups(H1: Subgroup, H2: Subgroup, tol: Tolerance) -> Subgroup:
 def product_subgroup(H1: Subgroup, H2: Subgroup, tol: Tolerance) -> Subgroup | None:
     """H1 H2 when that set is a subgroup (the algebra sum is closed), else None."""
     r1, r2 = H1.rot_dim, H2.rot_dim
-    L1, L2 = H1._L, H2._L
+    L1, L2 = H1.translations, H2.translations
     if r1 == 0 and r2 == 0:
         return translation_group(sub_sum(L1, L2, tol))
     if r1 == 3 or r2 == 3:
@@ -201,9 +201,9 @@ def product_subgroup(H1: Subgroup, H2: Subgroup, tol: Tolerance) -> Subgroup | N
         S, O = (H1, H2) if r1 == 3 else (H2, H1)
         c = S._c
         if O.rot_dim == 0:
-            Ls = O._L
+            Ls = O.translations
         elif O.rot_dim == 1:
-            Ls = sub_add_vector(O._L, V.sub(O.screw_offset, V.cross(c, O._u)), tol)
+            Ls = sub_add_vector(O.translations, V.sub(O.screw_offset, V.cross(c, O._u)), tol)
         else:  # two spheres: (c' - c) x w for all w spans the plane normal to c' - c
             d = V.sub(O._c, c)
             n = V.norm(d)

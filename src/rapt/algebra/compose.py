@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from . import _structure
+from ._construct import fast_constructor
 from .cosets import Coset, _coset
 from .subgroups import Subgroup
 from .tolerance import DEFAULT_TOL, Tolerance
@@ -41,12 +42,13 @@ def compose_cosets(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Compos
     """
     H2t = c2.group.conjugate(c1.rep)
     H = _structure.product_subgroup(c1.group, H2t, tol)
-    out = object.__new__(Composition)  # frozen: filling __dict__ is cheaper than its __init__
     if H is not None:  # the product is the subgroup H: its dimension is H's (tests hold them equal)
-        out.__dict__.update(coset=_coset(H, c1.rep @ c2.rep), dim=H.dim)
-    else:
-        out.__dict__.update(coset=None, dim=_structure.product_dim(c1.group, H2t, tol))
-    return out
+        return _composition(_coset(H, c1.rep @ c2.rep), H.dim)
+    return _composition(None, _structure.product_dim(c1.group, H2t, tol))
+
+
+# frozen: the generated constructor is cheaper than its __init__
+_composition = fast_constructor(Composition)
 
 
 def product_dim(H1: Subgroup, H2: Subgroup, tol: Tolerance = DEFAULT_TOL) -> int:

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _vec as V
+from ._construct import fast_constructor
 from .subgroups import Subgroup, join, split
 from .tolerance import DEFAULT_TOL, Tolerance
 from .transforms import ArrayLike, inverse, translation
@@ -88,14 +89,6 @@ class Coset:
         return f"Coset({self.group.describe()}; rep translation {np.round(self.rep[:3, 3], 6).tolist()})"
 
 
-_new = object.__new__
-
-
-def _coset(group: Subgroup, rep: np.ndarray) -> Coset:
-    """Coset(group, rep) for a rep known to be 4x4 (a product or inverse of 4x4 arrays): a
-    frozen dataclass's generated __init__ costs more than filling its __dict__ directly."""
-    c = _new(Coset)
-    d = c.__dict__
-    d["group"] = group
-    d["rep"] = rep
-    return c
+# Coset(group, rep) for a rep known to be 4x4 (a product or inverse of 4x4 arrays): a
+# frozen dataclass's generated __init__ costs more than the rest of a step of the reducer
+_coset = fast_constructor(Coset)

@@ -21,6 +21,7 @@ from math import atan2, remainder, sqrt
 import numpy as np
 
 from . import _vec as V
+from ._construct import fast_constructor
 from ._structure import decompose, intersect_subgroups, residual, rotation_group, sub_sum
 from ._vec import Mat, Vec
 from .cosets import Coset, _coset
@@ -74,7 +75,7 @@ def intersect_general(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Int
     """intersect without the special cases: what each of them is tested against."""
     H1, H2 = c1.group, c2.group
     Kg = intersect_subgroups(H1, H2, tol)
-    conditions = 6 - (H1._dim + H2._dim - Kg._dim)
+    conditions = 6 - (H1.dim + H2.dim - Kg.dim)
     R1, t1 = split(c1.rep)
     R2, t2 = split(c2.rep)
     Rd = V.matmul_t(R2, R1)
@@ -84,23 +85,21 @@ def intersect_general(c1: Coset, c2: Coset, tol: Tolerance = DEFAULT_TOL) -> Int
     coset = None
     if ok:
         coset = _coset(Kg, join(V.matmul(r, R1), V.add(V.matvec(r, t1), t)))
-    # Frozen dataclass: fill __dict__ directly (the generated __init__ costs more than the rest).
-    out = object.__new__(Intersection)
-    out.__dict__.update(
+    return _intersection(
         coset=coset,
         conditions=conditions,
         violation=max(lin, ang),
         consistent=ok,
-        redundant=ok and (Kg._dim == H1._dim or Kg._dim == H2._dim),
+        redundant=ok and (Kg.dim == H1.dim or Kg.dim == H2.dim),
         violation_linear=lin,
         violation_angular=ang,
     )
-    return out
 
 
+# frozen: the generated constructor is cheaper than its __init__ (one per intersection)
+_intersection = fast_constructor(Intersection)
 _R = K.R
 _L0: Subspace = (0, V.ZERO)
-_new = object.__new__
 _fromiter = np.fromiter
 _FLOAT = np.dtype(float)
 TWO_PI = V.TWO_PI
@@ -200,7 +199,7 @@ def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None
         (q20 * e0 + q21 * e1 + q22 * e2) - o2 + f2
     lin = sqrt(e0 * e0 + e1 * e1 + e2 * e2)
     ok = ang <= ang_tol and lin <= lin_tol
-    kd = Kg._dim
+    kd = Kg.dim
     coset = None
     if ok:
         # (r1 R1, r1 t1 + off1)
@@ -212,8 +211,7 @@ def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None
             r20 * a00 + r21 * a10 + r22 * a20, r20 * a01 + r21 * a11 + r22 * a21, r20 * a02 + r21 * a12 + r22 * a22,
             (r20 * t10 + r21 * t11 + r22 * t12) + o2,
             0.0, 0.0, 0.0, 1.0), _FLOAT, 16).reshape(4, 4))
-    out = _new(Intersection)
-    out.__dict__.update(
+    return _intersection(
         coset=coset,
         conditions=4 + kd,
         violation=max(lin, ang),
@@ -222,14 +220,13 @@ def _meet_revolutes(c1: Coset, c2: Coset, tol: Tolerance) -> Intersection | None
         violation_linear=lin,
         violation_angular=ang,
     )
-    return out
 
 
 # -- the solver -----------------------------------------------------------------------------
 def _offset(H: Subgroup, r: Mat, th: float) -> Vec:
     """The translation a member of H with rotation r (angle th) must have, mod H's L."""
     c = H._c
-    if H._rd == 0 or c == V.ZERO:  # no rotation, or about the origin: (I - r) c = 0
+    if H.rot_dim == 0 or c == V.ZERO:  # no rotation, or about the origin: (I - r) c = 0
         return V.scale(H.pitch * th, H._u) if H.pitch != 0.0 else V.ZERO
     off = V.sub(c, V.matvec(r, c))
     return V.axpy(H.pitch * th, H._u, off) if H.pitch != 0.0 else off
@@ -243,7 +240,7 @@ def solve(H1: Subgroup, H2: Subgroup, Rd: Mat, td: Vec, tol: Tolerance) -> tuple
         return _two_full(H1, H2, Rd, td, tol)
     th1 = th2 = 0.0
     ang = 0.0
-    L1, L2 = H1._L, H2._L
+    L1, L2 = H1.translations, H2.translations
     Ls = sub_sum(L1, L2, tol)
     if k1 == 0 and k2 == 0:
         r1 = r2 = V.IDENTITY

@@ -15,7 +15,7 @@ point, a pitch) and its subspace L of pure translations (0, a line, a plane or a
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from enum import Enum
@@ -23,6 +23,7 @@ from enum import Enum
 import numpy as np
 
 from . import _vec as V
+from ._construct import field_writer, fields_constructor
 from ._vec import Mat, Vec
 from .tolerance import DEFAULT_TOL, Tolerance
 from .transforms import ArrayLike, exp, translation
@@ -138,18 +139,21 @@ class Subgroup:
     """A displacement subgroup: ``kind`` plus geometric data in one frame.
 
     ``Subgroup(kind, direction, point, pitch=0.0)``; ``direction`` and ``point`` read back
-    as read-only float arrays (unit direction; zeros where the kind has no such datum).
+    as read-only float arrays (unit direction; zeros where the kind has no such datum), and
+    as tuples of floats (``direction_tuple``, ``point_tuple``). The kind's structure is
+    stored with it, since the inner loop reads it at every step: ``dim``, ``rot_dim`` (0: no
+    rotation; 1: rotations about ``direction``; 3: all of SO(3)) and ``translations`` (L,
+    the subspace of pure translations in the group).
     """
 
     kind: SubgroupKind
     pitch: float
     _u: Vec = field(repr=False)
     _c: Vec = field(repr=False)
-    # per-kind structure cached on the instance: the inner loop reads attributes, no table lookups
-    _rd: int = field(repr=False)
+    dim: int = field(repr=False)
+    rot_dim: int = field(repr=False)
     _ld: int = field(repr=False)
-    _dim: int = field(repr=False)
-    _L: Subspace = field(repr=False)  # ``translations``, stored: read on every intersection
+    translations: Subspace = field(repr=False)
 
     def __init__(self, kind: SubgroupKind, direction: ArrayLike, point: ArrayLike, pitch: float = 0.0) -> None:
         if not isinstance(kind, SubgroupKind):
@@ -163,7 +167,7 @@ class Subgroup:
         if not (isf(u[0]) and isf(u[1]) and isf(u[2]) and isf(c[0]) and isf(c[1]) and isf(c[2])
                 and isf(pitch)):
             raise ValueError("subgroup data must be finite")
-        _, _, _, has_dir, has_point, has_pitch = _KIND_DATA[kind]
+        rd, ld, dim, has_dir, has_point, has_pitch = _KIND_DATA[kind]
         if has_dir:
             n = V.norm(u)
             if not n > 1e-12:
@@ -171,21 +175,14 @@ class Subgroup:
             u = (u[0] / n, u[1] / n, u[2] / n)
         else:
             u = V.ZERO
-        self._set(kind, u if has_dir else V.ZERO, c if has_point else V.ZERO,
-                  pitch if has_pitch else 0.0)
+        _fill(self, kind, pitch if has_pitch else 0.0, u, c if has_point else V.ZERO, dim, rd, ld,
+              (ld, u if ld == 1 or ld == 2 else V.ZERO))
 
-    def _set(self, kind: SubgroupKind, u: Vec, c: Vec, pitch: float) -> None:
-        rd, ld, dim, _, _, _ = _KIND_DATA[kind]
-        L = (ld, u if ld == 1 or ld == 2 else V.ZERO)
-        # Frozen only blocks __setattr__; filling __dict__ directly is the cheap way in.
-        self.__dict__.update(kind=kind, pitch=pitch, _u=u, _c=c, _rd=rd, _ld=ld, _dim=dim, _L=L)
-
-    @classmethod
-    def _fast(cls, kind: SubgroupKind, u: Vec = V.ZERO, c: Vec = V.ZERO, pitch: float = 0.0) -> Subgroup:
+    @staticmethod
+    def _fast(kind: SubgroupKind, u: Vec = V.ZERO, c: Vec = V.ZERO, pitch: float = 0.0) -> Subgroup:
         """Trusted constructor for the inner loop: u already unit, unused data zero."""
-        self = object.__new__(cls)
-        self._set(kind, u, c, pitch)
-        return self
+        rd, ld, dim, _, _, _ = _KIND_DATA[kind]
+        return _make(kind, pitch, u, c, dim, rd, ld, (ld, u if ld == 1 or ld == 2 else V.ZERO))
 
     @cached_property
     def direction(self) -> np.ndarray:
@@ -197,21 +194,17 @@ class Subgroup:
         """A point on the axis (R, H, C) or the centre (S); zeros otherwise."""
         return _ro(self._c)
 
+    @property
+    def direction_tuple(self) -> Vec:
+        """``direction`` as a tuple of floats."""
+        return self._u
+
+    @property
+    def point_tuple(self) -> Vec:
+        """``point`` as a tuple of floats."""
+        return self._c
+
     # -- structure -----------------------------------------------------------------
-    @property
-    def dim(self) -> int:
-        return self._dim
-
-    @property
-    def rot_dim(self) -> int:
-        """0: no rotation; 1: rotations about ``direction``; 3: all of SO(3)."""
-        return self._rd
-
-    @property
-    def translations(self) -> Subspace:
-        """L, the subspace of pure translations in the group."""
-        return self._L
-
     @property
     def screw_offset(self) -> Vec:
         """v0 = c x u + p u: the linear part of the unit rotation twist (rot_dim 1)."""
@@ -253,7 +246,7 @@ class Subgroup:
     # -- membership and projection ---------------------------------------------------
     def _project(self, R: Mat, t: Vec) -> tuple[Mat, Vec]:
         """Nearest member: nearest allowed rotation (Frobenius), then nearest translation."""
-        rd = self._rd
+        rd = self.rot_dim
         u, c = self._u, self._c
         if rd == 0:
             Rm: Mat = V.IDENTITY
@@ -270,7 +263,7 @@ class Subgroup:
         else:
             Rm = R
             off = V.sub(c, V.matvec(R, c))
-        tm = V.add(off, project_onto(self._L, V.sub(t, off)))
+        tm = V.add(off, project_onto(self.translations, V.sub(t, off)))
         return Rm, tm
 
     def project(self, T: np.ndarray) -> np.ndarray:
@@ -314,9 +307,8 @@ class Subgroup:
             c = (r0 * x + r1 * y + r2 * z + t0, r3 * x + r4 * y + r5 * z + t1, r6 * x + r7 * y + r8 * z + t2)
         else:
             c = V.ZERO
-        out = object.__new__(Subgroup)
-        out._set(kind, u, c, self.pitch)
-        return out
+        rd, ld, dim, _, _, _ = _KIND_DATA[kind]   # Subgroup._fast, inlined
+        return _make(kind, self.pitch, u, c, dim, rd, ld, (ld, u if ld == 1 or ld == 2 else V.ZERO))
 
     # -- comparisons ---------------------------------------------------------------------
     def includes(self, other: Subgroup, tol: Tolerance = DEFAULT_TOL) -> bool:
@@ -358,6 +350,10 @@ class Subgroup:
         if k is K.H:
             return f"screw motion about {line}, pitch {_fmt(self.pitch)} mm/rad"
         return f"rotation about and translation along {line}"  # C
+
+
+_make: Callable[[SubgroupKind, float, Vec, Vec, int, int, int, Subspace], Subgroup] = fields_constructor(Subgroup)
+_fill: Callable[[Subgroup, SubgroupKind, float, Vec, Vec, int, int, int, Subspace], None] = field_writer(Subgroup)
 
 
 # -- constructors ---------------------------------------------------------------------------

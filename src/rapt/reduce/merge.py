@@ -19,7 +19,7 @@ def merge(st: State, fix: Link) -> bool:
     """Fold along `fix` if it is still a live FIX link; True when a node was absorbed."""
     net = st.net
     a, b = fix.a, fix.b
-    if st.conflicts or net.links.get((a, b) if a < b else (b, a)) is not fix or fix.cell.coset.group._dim != 0:
+    if st.conflicts or net.links.get((a, b) if a < b else (b, a)) is not fix or fix.cell.coset.group.dim != 0:
         return False
     b2a = fix.coset.rep
     adj = net.adj

@@ -83,7 +83,7 @@ def insert_private(st: State, a: int, b: int, coset: Coset, prov: Provenance) ->
             links[key] = link
             st.net.connect(a, b)
             st.changed.add(link)
-            if coset.group._dim == 0:
+            if coset.group.dim == 0:
                 st.merge_queue.append(link)
             return
         _meet(st, old, coset if a == old.a else coset.inverse(), prov)
@@ -109,9 +109,9 @@ def _meet(st: State, old: Link, c_new: Coset, new_prov: Provenance) -> None:
         return
     joint = res.coset
     assert joint is not None
-    d = joint.group._dim
-    dk = cell.coset.group._dim
-    dd = c_new.group._dim
+    d = joint.group.dim
+    dk = cell.coset.group.dim
+    dd = c_new.group.dim
     if d == dk:
         _warn_redundant(st, new_prov)          # the same set twice, or the new one adds nothing
     elif d == dd:
@@ -176,9 +176,9 @@ def _solve_pair(st: State, old: Link, new: Link) -> None:
         keep, drop = new, old
         if new.a != old.a:
             joint = joint.inverse()
-    d = joint.group._dim
-    dk = keep.cell.coset.group._dim
-    dd = drop.cell.coset.group._dim
+    d = joint.group.dim
+    dk = keep.cell.coset.group.dim
+    dd = drop.cell.coset.group.dim
     if d == dk and d == dd:
         _warn_redundant(st, new.prov)          # the same set twice: the later one adds nothing
     elif d == dk:

@@ -97,5 +97,5 @@ class State:
         changed = self.changed
         for lk in links:
             changed.add(lk)
-            if lk.cell.coset.group._dim == 0:
+            if lk.cell.coset.group.dim == 0:
                 self.merge_queue.append(lk)

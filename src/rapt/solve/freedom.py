@@ -133,7 +133,7 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
 
     def coset_freedom(wc: Coset) -> Freedom:
         g = wc.group
-        key = (g.kind, g._u, g._c, g.pitch)
+        key = (g.kind, g.direction_tuple, g.point_tuple, g.pitch)
         fr = shared.get(key)
         if fr is None:
             basis = g.basis()
