@@ -1,7 +1,7 @@
 """The solve phase's shortcuts give what the plain definitions give.
 
-Sharing by identity (relation cosets of equal geometry, the identity coset, inverses
-remembered by the reducer and the placement), the chunked final check and the model
+Sharing by identity (relation cosets of equal geometry, the identity coset, inverses and
+intersections remembered by the reducer's MemoState), the chunked final check and the model
 scale over distinct frames: each is checked against the straightforward computation.
 """
 from __future__ import annotations
@@ -17,7 +17,7 @@ from rapt.algebra.tolerance import DEFAULT_TOL
 from rapt.diagnostics import Diagnostics
 from rapt.network.build import build_network
 from rapt.pipeline import check_source, solve_source
-from rapt.reduce.state import State
+from rapt.reduce.state import MemoState, State
 from rapt.solve import batch_check
 from rapt.solve.check import violations
 from rapt.solve.solver import model_scale
@@ -44,17 +44,9 @@ def _stack(n: int, locked: bool = True) -> str:
     return "".join(lines)
 
 
-def _reference_inverse(T: np.ndarray) -> np.ndarray:
-    """The closed form as first written (an empty array filled by slices)."""
-    Ti = np.empty((4, 4))
-    Rt = T[:3, :3].T
-    Ti[:3, :3] = Rt
-    Ti[:3, 3] = -(Rt @ T[:3, 3])
-    Ti[3] = (0.0, 0.0, 0.0, 1.0)
-    return Ti
-
-
 def test_inverse_is_bitwise_the_closed_form():
+    """(R, t)^-1 = (R^T, -R^T t): the rotation block transposed exactly, the translation
+    numpy's own product R^T @ t negated, the last row exact; and it is the inverse."""
     rng = np.random.default_rng(3)
     for k in range(2000):
         T = tf.exp(rng.normal(size=6) * rng.uniform(0.01, 300.0))
@@ -62,18 +54,36 @@ def test_inverse_is_bitwise_the_closed_form():
             T[:3, 3] = 0.0
         if k % 7 == 0:
             T[1, 3] = -0.0
-        assert tf.inverse(T).tobytes() == _reference_inverse(T).tobytes()
-        assert tf.inverse(T).shape == (4, 4) and tf.inverse(T).flags.writeable
+        Ti = tf.inverse(T)
+        assert Ti.shape == (4, 4) and Ti.dtype == np.float64 and Ti.flags.writeable
+        assert Ti[:3, :3].tobytes() == T[:3, :3].T.copy().tobytes()
+        assert Ti[:3, 3].tobytes() == (-(T[:3, :3].T @ T[:3, 3])).tobytes()
+        assert Ti[3].tolist() == [0.0, 0.0, 0.0, 1.0]
+        np.testing.assert_allclose(Ti @ T, np.eye(4), rtol=0, atol=1e-12 * max(1.0, float(np.abs(T).max())))
 
 
 def test_reducer_inverse_memo_is_the_inverse_of_that_array():
-    st = State(build_network(check_source(_stack(2)).model), Diagnostics(), DEFAULT_TOL)
+    net = build_network(check_source(_stack(2)).model)
+    st, plain = MemoState(net, Diagnostics(), DEFAULT_TOL), State(net, Diagnostics(), DEFAULT_TOL)
     T = tf.exp(np.array([1.0, 2.0, 3.0, 0.1, 0.2, 0.3]))
     first = st.inverse(T)
     assert st.inverse(T) is first
-    assert first.tobytes() == _reference_inverse(T).tobytes()
+    assert first.tobytes() == plain.inverse(T).tobytes() == tf.inverse(T).tobytes()
     U = T.copy()  # equal values, another object: computed again, the same bits
-    assert st.inverse(U).tobytes() == first.tobytes()
+    assert st.inverse(U) is not first and st.inverse(U).tobytes() == first.tobytes()
+
+
+def test_reducer_intersection_memo_is_the_intersection_of_those_cosets():
+    model = check_source(_stack(3)).model
+    net = build_network(model)
+    st, plain = MemoState(net, Diagnostics(), DEFAULT_TOL), State(net, Diagnostics(), DEFAULT_TOL)
+    c1, c2 = net.stated[1].coset, net.stated[2].coset
+    first = st.intersect(c1, c2)
+    assert st.intersect(c1, c2) is first
+    want = plain.intersect(c1, c2)
+    assert (first.consistent, first.conditions, first.violation) == (want.consistent, want.conditions, want.violation)
+    assert first.coset is not None and want.coset is not None
+    assert first.coset.group.kind is want.coset.group.kind and np.array_equal(first.coset.rep, want.coset.rep)
 
 
 def test_equal_geometry_gives_one_coset_object_and_identities_share_one():

@@ -1,11 +1,11 @@
-"""The freedom walk's memory shortcuts give what the plain definitions give.
+"""The freedom walk's memory shortcuts give what the plain walk gives.
 
-The walk composes each node's world coset from its parent's as it goes and drops a
-node's state once its children are walked, and nodes whose world cosets have equal group
-data share one Freedom (one read-only twist basis). The reference here is the plain walk:
-every world coset composed and kept, a fresh Freedom per node. The final check stacks
-poses a chunk at a time from references: it must find what the
-per-statement terms find.
+`freedoms_streamed` composes each node's world coset from its parent's as it goes and
+drops a node's state once its children are walked, and nodes whose world cosets have equal
+group data share one Freedom (one read-only twist basis). The reference is
+`freedoms_plain`: every world coset composed and kept, a fresh Freedom per node. The final
+check stacks poses a chunk at a time from references: it must find what the per-statement
+terms find.
 """
 from __future__ import annotations
 
@@ -14,13 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rapt.algebra import compose_cosets
-from rapt.algebra import relations as rel
-from rapt.algebra import transforms as tf
 from rapt.algebra.tolerance import DEFAULT_TOL
 from rapt.diagnostics import Diagnostics
 from rapt.network.build import build_network
-from rapt.network.graph import WORLD
 from rapt.pipeline import check_source
 from rapt.reduce import reduce_network
 from rapt.solve import batch_check
@@ -31,62 +27,6 @@ from rapt.solve.solver import model_scale
 from tests.support.generator import ALL_KINDS, generate
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def _plain_freedoms(net, placed, tol, scale, seed=1):
-    """compute_freedoms as first written: world cosets for every node, kept to the end."""
-    rng = np.random.default_rng(seed)
-    out = {}
-    linear: set[int] = set()
-    if F._world_has_cycles(net, placed):
-        linear = F._linearised_part(net, placed)
-        out.update(F._by_linearisation(net, placed, linear, scale))
-    world = {WORLD: rel.identity_link()}
-    for node in placed.pose:  # placement order: parents first
-        if node != WORLD and placed.component[node] == WORLD:
-            p = placed.parent[node]
-            wp = world.get(p)
-            link = net.link(p, node)
-            world[node] = None if wp is None else compose_cosets(wp, link.coset_from(p), tol).coset
-    sample = {WORLD: np.eye(4)}
-    span = {WORLD: np.zeros((0, 6))}
-    for n in linear:
-        sample[n] = placed.pose[n]
-        span[n] = out[n].twists
-    below = set()
-    for node in placed.pose:
-        if node == WORLD or node in out:
-            continue
-        if placed.component[node] != WORLD:
-            out[node] = F.Freedom(6, F._FREE, np.eye(6))
-            continue
-        parent = placed.parent[node]
-        if parent in linear or parent in below:
-            below.add(node)
-        wc = None if node in below else world[node]
-        if wc is not None:
-            basis = wc.group.basis()
-            span[node] = basis
-            out[node] = F.Freedom(wc.dim, wc.describe(), basis)
-            continue
-        local = net.link(parent, node).coset_from(parent)
-        if parent not in sample:
-            w = world[parent]
-            sample[parent] = w.element(rng.uniform(-1.0, 1.0, w.dim))
-        Sx = sample[parent]
-        h = local.group.element(rng.uniform(-1.0, 1.0, local.dim))
-        added = (tf.adjoint(Sx @ h) @ local.group.basis().T).T if local.dim else np.zeros((0, 6))
-        basis = F._orth(np.vstack([span[parent], added]), scale)
-        sample[node] = Sx @ h @ local.rep
-        span[node] = basis
-        k = basis.shape[0]
-        if node in below:
-            out[node] = F.Freedom(k, F.describe_twists(basis, placed.pose[node][:3, 3]), basis)
-        else:
-            parts = F._path_parts(net, placed, node)
-            out[node] = F.Freedom(k, f"{k} degrees of freedom, not a single motion group: " + "; then ".join(parts),
-                                  basis)
-    return out
 
 
 def _stack(n: int) -> str:
@@ -125,8 +65,9 @@ def test_freedom_walk_matches_the_plain_walk(name, source):
     if red.conflicts:
         pytest.skip("conflicting")
     placed = place_nodes(net, red, tol)
+    assert not placed.plain  # so compute_freedoms walks freedoms_streamed
     got = F.compute_freedoms(net, placed, tol, scale)
-    want = _plain_freedoms(net, placed, tol, scale)
+    want = F.freedoms_plain(net, placed, tol, scale)
     assert got.keys() == want.keys()
     for n, w in want.items():
         g = got[n]

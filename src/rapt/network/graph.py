@@ -23,8 +23,10 @@ WORLD = 0
 EYE = np.eye(4)
 EYE.setflags(write=False)
 # the adjacency of a node without links (a set, even empty, is 216 bytes): a node's own set
-# is made by its first link, and an absorbed node, which gets none again, goes back to this
-NO_LINKS: frozenset[int] = frozenset()
+# is made by its first link (Network.connect), and an absorbed node, which gets none again,
+# goes back to this. Typed as a set, which it stands in for: nothing adds to it or removes
+# from it, since connect() replaces it before a first add.
+NO_LINKS: set[int] = frozenset()  # type: ignore[assignment]  # an empty set that is never changed
 
 
 @dataclass(eq=False, slots=True)
@@ -123,12 +125,12 @@ class Network:
     def __post_init__(self) -> None:
         if not self.nodes:
             self.nodes.append(NodeInfo("$WORLD", -1))
-            self.adj.append(NO_LINKS)  # type: ignore[arg-type]
+            self.adj.append(NO_LINKS)
 
     def add_node(self, body: str, situation: int) -> int:
         n = len(self.nodes)
         self.nodes.append(NodeInfo(body, situation))
-        self.adj.append(NO_LINKS)  # type: ignore[arg-type]
+        self.adj.append(NO_LINKS)
         self.node_of[(body, situation)] = n
         return n
 

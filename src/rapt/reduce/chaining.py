@@ -5,8 +5,15 @@ link. The result replaces the link only when it has fewer degrees of freedom
 
 Chains are composed left to right from the closing link's first node; a prefix
 that is not a coset, or is already everything (dim 6), ends that path.
+
+`chain_pass` is the rule as stated, the reference: every link changed since the last
+pass closes the cycles it can. `chain_pass_on_cycles`, which the reducer runs by default,
+takes only the links still in the network that lie on a block with a cycle (a link between
+two blocks, or a bridge, closes no cycle): the same replacements, far fewer walks.
 """
 from __future__ import annotations
+
+from collections.abc import Iterator
 
 from rapt.algebra import Coset, compose_cosets, intersect
 from rapt.network.blocks import biconnected_blocks
@@ -16,12 +23,16 @@ from rapt.reduce.solution import refine, report_conflict
 from rapt.reduce.state import State
 
 
-def _paths(st: State, closing: Link, max_cycle: int):  # yields (chained coset of b2a, provs)
+def _paths(st: State, closing: Link, max_cycle: int) -> Iterator[tuple[Coset, list[Provenance]]]:
+    """Each path of at most max_cycle - 1 links from the closing link's first node to its
+    second, not through the closing link: the chained coset of b2a along it, while a coset,
+    and the provenance of its links."""
     net = st.net
     a, b = closing.a, closing.b
     max_links = max_cycle - 1
 
-    def walk(node: int, prefix: Coset, provs: list[Provenance], seen: set[int]):
+    def walk(node: int, prefix: Coset, provs: list[Provenance],
+             seen: set[int]) -> Iterator[tuple[Coset, list[Provenance]]]:
         for nxt in net.adj[node]:
             if nxt in seen or (node == a and nxt == b):
                 continue
@@ -59,13 +70,27 @@ def _on_cycles(st: State) -> set[int]:
 
 def chain_pass(st: State, max_cycle: int) -> bool:
     """Search cycles through the changed links; True when any link was replaced."""
+    todo = list(st.changed)
+    st.changed.clear()
+    return _close_cycles(st, todo, max_cycle)
+
+
+def chain_pass_on_cycles(st: State, max_cycle: int) -> bool:
+    """chain_pass over only the changed links still in the network that lie on a block
+    with a cycle."""
     links = st.net.links
     todo = [lk for lk in st.changed if links.get((lk.a, lk.b) if lk.a < lk.b else (lk.b, lk.a)) is lk]
     st.changed.clear()
     if not todo:
         return False
     cyclic = _on_cycles(st)
-    todo = [lk for lk in todo if lk.a in cyclic and lk.b in cyclic]
+    return _close_cycles(st, [lk for lk in todo if lk.a in cyclic and lk.b in cyclic], max_cycle)
+
+
+def _close_cycles(st: State, todo: list[Link], max_cycle: int) -> bool:
+    """The rule for each link of `todo` still in the network, in order: each cycle it closes
+    replaces it by the intersection with the chain of the others, when that has fewer
+    degrees of freedom; True when any link was replaced."""
     progress = False
     for closing in todo:
         if st.conflicts:

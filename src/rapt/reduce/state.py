@@ -33,32 +33,65 @@ class Conflict:
 
 @dataclass
 class State:
+    """The reduction as it stands. Its `intersect`, `inverse` and `root` are the plain
+    definitions; `MemoState` gives the same answers from memos."""
+
     net: Network
     diags: Diagnostics
     tol: Tolerance
     absorbed: dict[int, Absorbed] = field(default_factory=dict)
     merge_queue: list[Link] = field(default_factory=list)
-    changed: set[Link] = field(default_factory=set)   # links to search cycles through
+    # links to search cycles through, in the order they changed (a dict: a set's order
+    # would follow the links' addresses, and the order the chaining rule takes them in
+    # decides which of several equal results, or which of two conflicts, comes out)
+    changed: dict[Link, None] = field(default_factory=dict)
     conflicts: list[Conflict] = field(default_factory=list)
     redundant: list[Source] = field(default_factory=list)
     counts: Counter[str] = field(default_factory=Counter)
-    # path compression for root(): node -> (an ancestor, node2ancestor); never stale,
-    # since an ancestor absorbed later is followed further
-    _shortcut: dict[int, tuple[int, np.ndarray]] = field(default_factory=dict)
-    # intersections of the very same coset objects (repeated parts state identical links);
-    # the entries keep their operands alive, so the ids stay valid
-    _meets: dict[tuple[int, int], tuple[Coset, Coset, Intersection]] = field(default_factory=dict)
-    # inverses of the very same arrays (a repeated part's FIX link is one shared coset)
-    _inverses: dict[int, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+
+    def intersect(self, c1: Coset, c2: Coset) -> Intersection:
+        """c1 ∩ c2 at the reduction's tolerance."""
+        return intersect(c1, c2, self.tol)
 
     def inverse(self, T: np.ndarray) -> np.ndarray:
-        """tf.inverse(T), remembered by identity (the entry keeps T alive, so its id stays valid)."""
-        hit = self._inverses.get(id(T))
-        if hit is None:
-            hit = (T, tf.inverse(T))
-            if len(self._inverses) < 1024:
-                self._inverses[id(T)] = hit
-        return hit[1]
+        """The inverse of a rigid transform."""
+        return tf.inverse(T)
+
+    def root(self, node: int) -> tuple[int, np.ndarray | None]:
+        """The surviving node that `node` was folded into, and node2root (None = identity)."""
+        T: np.ndarray | None = None
+        absorbed = self.absorbed
+        ab = absorbed.get(node)
+        while ab is not None:
+            node = ab.into
+            T = ab.node2into if T is None else ab.node2into @ T
+            ab = absorbed.get(node)
+        return node, T
+
+    def touch(self, link: Link) -> None:
+        """Mark a link changed: cycles through it are searched again; FIX links merge."""
+        links = link.cell.links
+        if not links:
+            links = [link]
+        changed = self.changed
+        for lk in links:
+            changed[lk] = None
+            if lk.cell.coset.group.dim == 0:
+                self.merge_queue.append(lk)
+
+
+@dataclass
+class MemoState(State):
+    """State with memos: intersections and inverses of the very same objects (repeated
+    parts state identical links, one shared coset each) and the roots already followed
+    (path compression) are remembered. The entries keep their operands alive, so the ids
+    they are keyed by stay valid; the tables are capped."""
+
+    _meets: dict[tuple[int, int], tuple[Coset, Coset, Intersection]] = field(default_factory=dict)
+    _inverses: dict[int, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    # node -> (an ancestor, node2ancestor); never stale, since an ancestor absorbed later
+    # is followed further
+    _shortcut: dict[int, tuple[int, np.ndarray]] = field(default_factory=dict)
 
     def intersect(self, c1: Coset, c2: Coset) -> Intersection:
         key = (id(c1), id(c2))
@@ -69,8 +102,15 @@ class State:
                 self._meets[key] = hit
         return hit[2]
 
+    def inverse(self, T: np.ndarray) -> np.ndarray:
+        hit = self._inverses.get(id(T))
+        if hit is None:
+            hit = (T, tf.inverse(T))
+            if len(self._inverses) < 1024:
+                self._inverses[id(T)] = hit
+        return hit[1]
+
     def root(self, node: int) -> tuple[int, np.ndarray | None]:
-        """The surviving node that `node` was folded into, and node2root (None = identity)."""
         start = node
         T: np.ndarray | None = None
         hops = 0
@@ -85,17 +125,6 @@ class State:
             node = hop[0]
             T = hop[1] if T is None else hop[1] @ T
             hops += 1
-        if hops > 1:  # one hop is already a shortcut or an absorption: the same answer next time
-            shortcut[start] = (node, T)  # type: ignore[assignment]
+        if hops > 1 and T is not None:  # one hop is already a shortcut or an absorption
+            shortcut[start] = (node, T)
         return node, T
-
-    def touch(self, link: Link) -> None:
-        """Mark a link changed: cycles through it are searched again; FIX links merge."""
-        links = link.cell.links
-        if not links:
-            links = [link]
-        changed = self.changed
-        for lk in links:
-            changed.add(lk)
-            if lk.cell.coset.group.dim == 0:
-                self.merge_queue.append(lk)

@@ -8,6 +8,10 @@ Three cases, by the shape of the node's component in the reduced network:
 - a component with cycles left or a grasp shared across situations: the rank of
   the linearised link constraints (exact for cosets) at the placed poses;
 - a component the world does not reach: 6, it moves as a whole.
+
+`freedoms_plain` walks the tree as stated, the reference; `freedoms_streamed`, the default,
+gives the same freedoms holding only the walk state still needed, and shares one Freedom
+among nodes whose world cosets have equal groups.
 """
 from __future__ import annotations
 
@@ -83,32 +87,115 @@ def _linearised_part(net: Network, placed: Placed) -> set[int]:
     return part
 
 
-def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float, seed: int = 1) -> dict[int, Freedom]:
-    rngs: list[np.random.Generator] = []   # made on first use: most programs never draw
+class _Draws:
+    """Uniform draws in [-1, 1) from one generator, made on first use (most programs never draw)."""
 
-    def uniform(n: int) -> np.ndarray:
-        if not rngs:
-            rngs.append(np.random.default_rng(seed))
-        return rngs[0].uniform(-1.0, 1.0, n)
+    __slots__ = ("_seed", "_rng")
 
+    def __init__(self, seed: int) -> None:
+        self._seed = seed
+        self._rng: np.random.Generator | None = None
+
+    def uniform(self, n: int) -> np.ndarray:
+        if self._rng is None:
+            self._rng = np.random.default_rng(self._seed)
+        return self._rng.uniform(-1.0, 1.0, n)
+
+
+def _linearised(net: Network, placed: Placed, scale: float) -> tuple[dict[int, Freedom], set[int],
+                                                                       dict[int, np.ndarray], dict[int, np.ndarray]]:
+    """The freedoms of the nodes that need the linearisation (none when the world's
+    component is a tree), those nodes, and the walk's start: a sample point and the span of
+    motions for the world and for each of them (their placed pose and their freedom)."""
     out: dict[int, Freedom] = {}
     linear: set[int] = set()
     if _world_has_cycles(net, placed):
         linear = _linearised_part(net, placed)
         out.update(_by_linearisation(net, placed, linear, scale))
-    # trees from the world, in placement order (parents first); a random point of a
-    # node's feasible set is drawn only when a child's product is not one coset. Below a
-    # linearised node the path product is no longer the feasible set: use the spans.
     sample: dict[int, np.ndarray] = {WORLD: np.eye(4)}
     span: dict[int, np.ndarray] = {WORLD: np.zeros((0, 6))}
     for n in linear:
         sample[n] = placed.pose[n]
         span[n] = out[n].twists
+    return out, linear, sample, span
+
+
+def _generic_rank(span: np.ndarray, Sx: np.ndarray, local: Coset, draws: _Draws,
+                  scale: float) -> tuple[np.ndarray, np.ndarray]:
+    """Where the feasible set is no coset: its motions at a random point, the span of the
+    parent's (`span`, at the parent's sample point `Sx`) and the local link's, carried
+    there. Returns the basis (k x 6) and the node's sample point."""
+    h = local.group.element(draws.uniform(local.dim))
+    added = (tf.adjoint(Sx @ h) @ local.group.basis().T).T if local.dim else np.zeros((0, 6))
+    return _orth(np.vstack([span, added]), scale), Sx @ h @ local.rep
+
+
+def _not_one_coset(net: Network, placed: Placed, node: int, basis: np.ndarray, below_linear: bool) -> Freedom:
+    k = basis.shape[0]
+    if below_linear:
+        return Freedom(k, describe_twists(basis, placed.pose[node][:3, 3]), basis)
+    parts = _path_parts(net, placed, node)
+    return Freedom(k, f"{k} degrees of freedom, not a single motion group: " + "; then ".join(parts), basis)
+
+
+def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float, seed: int = 1, *,
+                     plain: bool | None = None) -> dict[int, Freedom]:
+    """The freedom of every surviving node: `freedoms_plain` with `plain`, else
+    `freedoms_streamed` (the same freedoms); by default as the placement was made."""
+    plain = placed.plain if plain is None else plain
+    return (freedoms_plain if plain else freedoms_streamed)(net, placed, tol, scale, seed)
+
+
+def freedoms_plain(net: Network, placed: Placed, tol: Tolerance, scale: float, seed: int = 1) -> dict[int, Freedom]:
+    """The walk as stated, the reference: down the placement tree from the world (parents
+    first), a node's feasible set is its parent's times its link's coset. When that product
+    is one coset, its group is the freedom; otherwise the freedom is the generic rank of the
+    product map, at a random point of it. Below a linearised node the product is no longer
+    the feasible set: the spans are carried on. Every node's state is kept to the end."""
+    draws = _Draws(seed)
+    out, linear, sample, span = _linearised(net, placed, scale)
+    world: dict[int, Coset | None] = {WORLD: rel.identity_link()}
+    below: set[int] = set()
+    for node in placed.pose:
+        if node == WORLD or node in out:
+            continue
+        if placed.component[node] != WORLD:
+            out[node] = Freedom(6, _FREE, np.eye(6))
+            continue
+        parent = placed.parent[node]
+        link = net.link(parent, node)
+        assert link is not None
+        local = link.coset_from(parent)
+        wp = world.get(parent)   # None for a linearised parent, or one whose set is no coset
+        if parent in linear or parent in below:
+            below.add(node)
+            world[node] = None
+        else:
+            world[node] = None if wp is None else compose_cosets(wp, local, tol).coset
+        wc = world[node]
+        if wc is not None:
+            out[node] = Freedom(wc.dim, wc.describe(), wc.group.basis())
+            span[node] = out[node].twists
+            continue
+        if parent not in sample:  # a parent with a coset: a point of it, drawn when first needed
+            assert wp is not None
+            sample[parent] = wp.element(draws.uniform(wp.dim))
+        basis, sample[node] = _generic_rank(span[parent], sample[parent], local, draws, scale)
+        span[node] = basis
+        out[node] = _not_one_coset(net, placed, node, basis, node in below)
+    return out
+
+
+def freedoms_streamed(net: Network, placed: Placed, tol: Tolerance, scale: float,
+                      seed: int = 1) -> dict[int, Freedom]:
+    """freedoms_plain with two shortcuts. A node's walk state (world coset, span, sample)
+    is kept only while a child of it is still to be walked, so a chain holds one or two at a
+    time rather than one per node (about 1 KB each). Nodes whose world cosets have equal
+    group data, as repeated parts give, share one Freedom (its twist basis read-only): the
+    freedom of a coset depends on its group's data alone."""
+    draws = _Draws(seed)
+    out, linear, sample, span = _linearised(net, placed, scale)
     below_linear: set[int] = set()
-    # A node's world coset (its feasible set: the product of the link cosets on its path)
-    # is composed when the walk reaches it, from its parent's, and a node's walk state
-    # (world coset, span, sample) is dropped once its last child is walked: a chain holds
-    # one or two at a time rather than one per node (about 1 KB each).
     world: dict[int, Coset | None] = {WORLD: rel.identity_link()}
     children = Counter(placed.parent.values())
     coset_from = placed.coset_from
@@ -126,9 +213,6 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
             span.pop(p, None)
             sample.pop(p, None)
 
-    # the freedom of a world coset depends only on its group's data (the words are
-    # formatted to 6 digits, a zero of either sign as 0): equal data, as repeated parts
-    # give, share one Freedom (its twist basis read-only)
     shared: dict[tuple[object, ...], Freedom] = {}
 
     def coset_freedom(wc: Coset) -> Freedom:
@@ -142,13 +226,6 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
             if len(shared) < 4096:
                 shared[key] = fr
         return fr
-
-    def sample_of(n: int) -> np.ndarray:
-        if n not in sample:
-            w = world.get(n)
-            assert w is not None  # nodes without a coset get their sample when placed
-            sample[n] = w.element(uniform(w.dim))
-        return sample[n]
 
     for node in placed.pose:
         if node == WORLD or node in out:
@@ -177,21 +254,15 @@ def compute_freedoms(net: Network, placed: Placed, tol: Tolerance, scale: float,
                 span[node] = fr.twists
             walked(node)
             continue
-        # not one coset: generic rank of the product at a random point
-        Sx = sample_of(parent)
-        h = local.group.element(uniform(local.dim))
-        added = (tf.adjoint(Sx @ h) @ local.group.basis().T).T if local.dim else np.zeros((0, 6))
-        basis = _orth(np.vstack([span[parent], added]), scale)
+        if parent not in sample:
+            w = world.get(parent)
+            assert w is not None  # nodes without a coset get their sample when walked
+            sample[parent] = w.element(draws.uniform(w.dim))
+        basis, x = _generic_rank(span[parent], sample[parent], local, draws, scale)
         if node in children:
-            sample[node] = Sx @ h @ local.rep
+            sample[node] = x
             span[node] = basis
-        k = basis.shape[0]
-        if node in below_linear:
-            out[node] = Freedom(k, describe_twists(basis, placed.pose[node][:3, 3]), basis)
-        else:
-            parts = _path_parts(net, placed, node)
-            out[node] = Freedom(k, f"{k} degrees of freedom, not a single motion group: " + "; then ".join(parts),
-                                basis)
+        out[node] = _not_one_coset(net, placed, node, basis, node in below_linear)
         walked(node)
     return out
 
@@ -269,7 +340,8 @@ def _projector(basis: np.ndarray, scale: float) -> np.ndarray:
     S = np.diag([1 / scale] * 3 + [1.0] * 3)
     Bs = (S @ basis.T)
     q, _ = np.linalg.qr(Bs)
-    return np.linalg.inv(S) @ q @ q.T @ S
+    P: np.ndarray = np.linalg.inv(S) @ q @ q.T @ S
+    return P
 
 
 def _fmt(v: np.ndarray) -> str:

@@ -6,10 +6,14 @@ previous situation, or its declared frame, the identity, in situation 0) is
 known when it is placed. A node's feasible set is the intersection of what each
 placed neighbour's link allows; its pose is the member of that set nearest the
 reference.
+
+One shortcut, tested against the plain way: a link's coset seen from its second node
+is taken through `LinkCosets`, which inverts a coset shared by many links once.
 """
 from __future__ import annotations
 
 import heapq
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -20,8 +24,13 @@ from rapt.network.graph import EYE, WORLD, Link, Network
 from rapt.reduce import Reduction
 
 
+def link_coset_from(link: Link, x: int) -> Coset:
+    """The coset of the link's other end relative to `x`, seen from `x`: the plain way."""
+    return link.coset_from(x)
+
+
 class LinkCosets:
-    """`link.coset_from(x)`, with the inverse of a shared coset object (a repeated part's
+    """`link_coset_from`, with the inverse of a shared coset object (a repeated part's
     link) made once. The entries keep their cosets alive, so the ids stay valid."""
 
     __slots__ = ("_inverses",)
@@ -54,7 +63,9 @@ class Placed:
     parent: dict[int, int] = field(default_factory=dict)               # the tree edge used
     component: dict[int, int] = field(default_factory=dict)            # component root
     failed: list[int] = field(default_factory=list)                    # nodes with an empty feasible set
-    coset_from: LinkCosets = field(default_factory=LinkCosets)         # the link cosets seen from a node
+    # the link cosets seen from a node: link_coset_from, or a LinkCosets memo
+    coset_from: Callable[[Link, int], Coset] = field(default_factory=LinkCosets)
+    plain: bool = False                                                # placed without the shortcut
 
 
 def min_situations(net: Network, red: Reduction) -> dict[int, int]:
@@ -73,8 +84,12 @@ def instance_pose(placed: Placed, red: Reduction, node: int) -> np.ndarray:
     return P if n2r is None else P @ n2r
 
 
-def place_nodes(net: Network, red: Reduction, tol: Tolerance) -> Placed:
-    placed = Placed()
+def place_nodes(net: Network, red: Reduction, tol: Tolerance, *, plain: bool | None = None) -> Placed:
+    """A pose for every surviving node. With `plain`, link cosets are seen the plain way
+    (`link_coset_from`), not through the `LinkCosets` memo; by default, as the reduction
+    was run (`red.plain`)."""
+    plain = red.plain if plain is None else plain
+    placed = Placed(coset_from=link_coset_from if plain else LinkCosets(), plain=plain)
     placed.pose[WORLD] = np.eye(4)
     placed.component[WORLD] = WORLD
     first_sit = min_situations(net, red)
