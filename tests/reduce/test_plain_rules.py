@@ -138,28 +138,27 @@ def _sources(prov: Any) -> list[tuple[int, int, str]]:
 
 
 def assert_same_reduction(p: Run, f: Run) -> None:
-    close = {"rtol": 0.0, "atol": 1e3 * p.tol.linear}
+    atol = 1e3 * p.tol.linear
     assert p.red.plain and not f.red.plain
     assert type(p.red.state) is state.State and type(f.red.state) is state.MemoState
     # absorbed nodes: the same survivor, the same relative pose, from the same statements
     assert p.red.absorbed.keys() == f.red.absorbed.keys()
     for n, ab in p.red.absorbed.items():
-        other = f.red.absorbed[n]
-        assert ab.into == other.into, n
-        np.testing.assert_allclose(ab.node2into, other.node2into, **close)
-        assert _sources(ab.prov) == _sources(other.prov), n
-        assert [r for r, _ in (p.red.root(n),)] == [f.red.root(n)[0]]
+        fab = f.red.absorbed[n]
+        assert ab.into == fab.into and p.red.root(n)[0] == f.red.root(n)[0], n
+        np.testing.assert_allclose(ab.node2into, fab.node2into, rtol=0.0, atol=atol)
+        assert _sources(ab.prov) == _sources(fab.prov), n
     # surviving links: the same pairs, ends, grasp ties, sets and statements
     assert p.net.links.keys() == f.net.links.keys()
     for key, lk in p.net.links.items():
-        other = f.net.links[key]
-        assert (lk.a, lk.b, lk.cell.tied) == (other.a, other.b, other.cell.tied), key
-        assert_same_set(lk.coset, other.coset, p.tol, f"link {key}")
-        assert _sources(lk.prov) == _sources(other.prov), key
+        flk = f.net.links[key]
+        assert (lk.a, lk.b, lk.cell.tied) == (flk.a, flk.b, flk.cell.tied), key
+        assert_same_set(lk.coset, flk.coset, p.tol, f"link {key}")
+        assert _sources(lk.prov) == _sources(flk.prov), key
     # conflicts, redundancy, every diagnostic
     assert [(c.message, c.sources) for c in p.red.conflicts] == [(c.message, c.sources) for c in f.red.conflicts]
     for c, d in zip(p.red.conflicts, f.red.conflicts):
-        assert c.violation == pytest.approx(d.violation, rel=1e-9, abs=1e3 * p.tol.linear)
+        assert c.violation == pytest.approx(d.violation, rel=1e-9, abs=atol)
     assert p.red.state.redundant == f.red.state.redundant
     assert [(d.code, d.message) for d in p.diags.items] == [(d.code, d.message) for d in f.diags.items]
     for rule in ("solution", "merge", "chain"):
@@ -167,21 +166,21 @@ def assert_same_reduction(p: Run, f: Run) -> None:
 
 
 def assert_same_placements(p: Run, f: Run) -> None:
-    close = {"rtol": 0.0, "atol": 1e3 * p.tol.linear}
     if p.placed is None or f.placed is None or p.free is None or f.free is None:
-        assert p.placed is f.placed is p.free is f.free is None
+        assert p.placed is None and f.placed is None and p.free is None and f.free is None
         return
     assert p.placed.plain and not f.placed.plain
     assert p.placed.parent == f.placed.parent and p.placed.component == f.placed.component
     assert p.placed.failed == f.placed.failed
     for key, n in p.net.node_of.items():
-        np.testing.assert_allclose(instance_pose(p.placed, p.red, n), instance_pose(f.placed, f.red, n), **close)
+        np.testing.assert_allclose(instance_pose(p.placed, p.red, n), instance_pose(f.placed, f.red, n),
+                                   rtol=0.0, atol=1e3 * p.tol.linear, err_msg=str(key))
     assert p.free.keys() == f.free.keys()
     for n, fr in p.free.items():
-        other = f.free[n]
-        assert (fr.dof, fr.description) == (other.dof, other.description), n
-        assert fr.twists.shape == other.twists.shape, n
-        np.testing.assert_allclose(fr.twists, other.twists, rtol=0.0, atol=1e-9)
+        ffr = f.free[n]
+        assert (fr.dof, fr.description) == (ffr.dof, ffr.description), n
+        assert fr.twists.shape == ffr.twists.shape, n
+        np.testing.assert_allclose(fr.twists, ffr.twists, rtol=0.0, atol=1e-9)
 
 
 def _both(src: str) -> tuple[Run, Run] | None:

@@ -43,3 +43,28 @@ def test_four_bar_keeps_one_freedom_and_the_tail_adds_its_hinges():
     assert got == want
     assert got[("A", 0)] == 1 and got[("B", 0)] == 1 and got[("C", 0)] == 1  # the linkage's one freedom
     assert got[("D", 0)] == 2 and got[("E", 0)] == 3                          # plus one per hinge below
+
+
+def test_four_bar_plain_walk_gives_the_same_freedoms():
+    """The linearised part and the tree below it, by the plain walk and by the streamed one."""
+    from rapt.algebra.tolerance import DEFAULT_TOL
+    from rapt.diagnostics import Diagnostics
+    from rapt.network.build import build_network
+    from rapt.pipeline import check_source
+    from rapt.reduce import reduce_network
+    from rapt.solve.freedom import compute_freedoms, freedoms_plain
+    from rapt.solve.placement import place_nodes
+    from rapt.solve.solver import model_scale
+
+    model = check_source(_four_bar_with_a_tail()).model
+    assert model is not None
+    scale = model_scale(model)
+    tol = DEFAULT_TOL.scaled(scale)
+    net = build_network(model)
+    placed = place_nodes(net, reduce_network(net, Diagnostics(), tol=tol), tol)
+    fast = compute_freedoms(net, placed, tol, scale)
+    plain = freedoms_plain(net, placed, tol, scale)
+    assert fast.keys() == plain.keys() and sorted(fr.dof for fr in fast.values()) == [1, 1, 1, 2, 3]
+    for n, fr in plain.items():
+        assert (fr.dof, fr.description) == (fast[n].dof, fast[n].description)
+        assert fr.twists.shape == fast[n].twists.shape and (fr.twists == fast[n].twists).all()
