@@ -2,8 +2,8 @@
 
 The algebra makes a coset, a subgroup or an intersection per step of the reducer's inner
 loop, where a frozen dataclass's own ``__init__`` (one ``object.__setattr__`` per field)
-costs more than the step's arithmetic. The constructors here write the instance's
-``__dict__`` instead, and are generated from ``dataclasses.fields(cls)`` when the module
+costs more than the step's arithmetic. The constructors here fill the instance's
+``__dict__`` in one update instead, and are generated from ``dataclasses.fields(cls)`` when the module
 defining the class is imported: a field added to the class is a parameter of its fast
 constructor at once, so no caller can leave it unset without a TypeError.
 
@@ -66,6 +66,13 @@ def _compile(name: str, lead: list[str], fields: list[dataclasses.Field[Any]], b
     return fn
 
 
+def _keywords(names: list[str]) -> str:
+    # One dict.update, not a store per key: stores into the fresh instance dict keep it a
+    # split (key-sharing) dict, on which CPython 3.11 does not specialise attribute reads
+    # (each read then costs about 2.5 times as much); update makes it a combined one.
+    return ", ".join(f"{n}={n}" for n in names)
+
+
 def fast_constructor(cls: Callable[P, T]) -> Callable[P, T]:
     """A function of every field of the dataclass `cls` (in declaration order, positional
     or by name, with their defaults) that returns an instance holding exactly those
@@ -88,8 +95,7 @@ def fields_constructor(cls: type[T]) -> Callable[..., T]:
     every field, whatever __init__ takes)."""
     fields = _fields(cls)
     names = [f.name for f in fields]
-    body = ["__c_obj = __c_new(__c_cls)", "__c_dict = __c_obj.__dict__", *(f"__c_dict[{n!r}] = {n}" for n in names),
-            "return __c_obj"]
+    body = ["__c_obj = __c_new(__c_cls)", f"__c_obj.__dict__.update({_keywords(names)})", "return __c_obj"]
     fn = _compile("_make", [], fields, body, cls)
     fn.__doc__ = f"{cls.__name__}({', '.join(names)}) without __init__'s checks (generated from its fields)."
     return fn
@@ -100,7 +106,7 @@ def field_writer(cls: type[T]) -> Callable[..., None]:
     filled: for a class whose own checked __init__ ends by storing its fields."""
     fields = _fields(cls)
     names = [f.name for f in fields]
-    body = ["__c_dict = obj.__dict__", *(f"__c_dict[{n!r}] = {n}" for n in names)]
+    body = [f"obj.__dict__.update({_keywords(names)})"]
     fn = _compile("_fill", ["obj"], fields, body, cls)
     fn.__doc__ = f"Store {cls.__name__}'s fields ({', '.join(names)}) in obj (generated from its fields)."
     return fn

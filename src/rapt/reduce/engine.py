@@ -31,20 +31,30 @@ from rapt.reduce.solution import insert, insert_fast, insert_private, new_link
 from rapt.reduce.state import Absorbed, Conflict, MemoState, State
 
 
-def _put_stated_plain(st: State, sl: StatedLink, cells: dict[int, Cell]) -> None:
-    """A stated link goes in: a link of its own, or a view of its grasp's one cell."""
-    cell = Cell(sl.coset, sl.prov) if sl.tie is None else cells.setdefault(sl.tie, Cell(sl.coset, sl.prov))
-    insert(st, new_link(sl.a, sl.b, cell))
+def _put_stated_plain(st: State, stated: list[StatedLink]) -> None:
+    """The stated links go in, in order: each a link of its own, or a view of its grasp's
+    one cell. A conflict stops it."""
+    cells: dict[int, Cell] = {}
+    for sl in stated:
+        if st.conflicts:
+            return
+        cell = Cell(sl.coset, sl.prov) if sl.tie is None else cells.setdefault(sl.tie, Cell(sl.coset, sl.prov))
+        insert(st, new_link(sl.a, sl.b, cell))
 
 
-def _put_stated_fast(st: State, sl: StatedLink, cells: dict[int, Cell]) -> None:
-    if sl.tie is None:
-        insert_private(st, sl.a, sl.b, sl.coset, sl.prov)
-        return
-    cell = cells.setdefault(sl.tie, Cell(sl.coset, sl.prov))
-    link = Link(sl.a, sl.b, cell)   # new_link, inlined
-    cell.links.append(link)
-    insert_fast(st, link)
+def _put_stated_fast(st: State, stated: list[StatedLink]) -> None:
+    """_put_stated_plain, a link of its own met as a coset (insert_private)."""
+    cells: dict[int, Cell] = {}
+    for sl in stated:
+        if st.conflicts:
+            return
+        if sl.tie is None:
+            insert_private(st, sl.a, sl.b, sl.coset, sl.prov)
+            continue
+        cell = cells.setdefault(sl.tie, Cell(sl.coset, sl.prov))
+        link = Link(sl.a, sl.b, cell)   # new_link, inlined
+        cell.links.append(link)
+        insert_fast(st, link)
 
 
 @dataclass(frozen=True)
@@ -53,7 +63,7 @@ class Rules:
 
     name: str
     state: Callable[[Network, Diagnostics, Tolerance], State]
-    put_stated: Callable[[State, StatedLink, dict[int, Cell]], None]
+    put_stated: Callable[[State, list[StatedLink]], None]
     merge: Callable[[State, Link], bool]
     chain_pass: Callable[[State, int], bool]
 
@@ -94,12 +104,7 @@ def reduce_network(
     `plain` the rules run as stated (`PLAIN`), not by their shortcuts (`FAST`)."""
     rules = PLAIN if plain else FAST
     st = rules.state(net, diags, tol)
-    cells: dict[int, Cell] = {}
-    put_stated = rules.put_stated
-    for sl in net.stated:
-        if st.conflicts:
-            break
-        put_stated(st, sl, cells)
+    rules.put_stated(st, net.stated)
     # merges only after every stated link is in: a merge moves the links it finds
     rounds = 0
     while not st.conflicts:
