@@ -6,8 +6,9 @@ __init__, generated from its fields. Built both ways from the same data, every f
 """
 from __future__ import annotations
 
+import copy
 import dataclasses
-import functools
+import pickle
 import inspect
 from dataclasses import dataclass
 from typing import Any
@@ -37,9 +38,9 @@ def assert_same_fields(a: object, b: object) -> None:
             assert type(y) is float and x == y and np.signbit(x) == np.signbit(y), name
         else:
             assert type(x) is type(y) and x == y, name
-    # nothing else is stored, but for the values of cached properties once read
-    cached = {k for k, v in vars(type(a)).items() if isinstance(v, functools.cached_property)}
-    assert set(vars(a)) - cached == set(vars(b)) - cached == set(names)
+    # the classes keep their fields in slots and nowhere else (a slot left unset would
+    # have failed getattr above)
+    assert not hasattr(a, "__dict__") and set(getattr(type(a), "__slots__")) == set(names)
 
 
 def _signature(fn: Any) -> list[str]:
@@ -130,8 +131,12 @@ def test_a_field_added_is_a_parameter_of_the_generated_constructor() -> None:
 
 def test_generated_constructors_refuse_what_they_cannot_build() -> None:
     @dataclass(frozen=True, slots=True)
-    class Slotted:
+    class Base:
         a: int
+
+    @dataclass(frozen=True, slots=True)
+    class Slotted(Base):  # a's slot is Base's, not Slotted's own
+        b: int
 
     class Plain:
         pass
@@ -156,3 +161,37 @@ def test_coset_identity_rep_stays_the_given_array() -> None:
     """The fast constructor stores the very array (no copy), as __init__ does."""
     T = tf.translation((1.0, 2.0, 3.0))
     assert _coset(sg.identity(), T).rep is T and Coset(sg.identity(), T).rep is T
+
+
+def test_values_survive_copy_and_pickle() -> None:
+    """Slotted frozen values: copies and pickles hold every field."""
+    rng = np.random.default_rng(4)
+    c1 = Coset(random_group(SubgroupKind.C, rng), pose(rng))
+    c2 = Coset(random_group(SubgroupKind.G, rng), pose(rng))
+    for value in (c1, c1.group, intersect(c1, c2), compose_cosets(c1, c2)):
+        for other in (copy.copy(value), copy.deepcopy(value), pickle.loads(pickle.dumps(value))):
+            assert type(other) is type(value)
+            for f in dataclasses.fields(value):
+                x, y = getattr(value, f.name), getattr(other, f.name)
+                if isinstance(x, (Coset, Subgroup)):
+                    assert type(x) is type(y)
+                elif isinstance(x, np.ndarray):
+                    assert np.array_equal(x, y)
+                else:
+                    assert x == y, f.name
+
+
+def test_slotted_and_dict_classes_both_build() -> None:
+    @dataclass(frozen=True, slots=True)
+    class Slotted:
+        a: int
+        b: list[int] = dataclasses.field(default_factory=list)
+
+    @dataclass(frozen=True)
+    class Plain:
+        a: int
+        b: list[int] = dataclasses.field(default_factory=list)
+
+    for cls in (Slotted, Plain):
+        make = fast_constructor(cls)
+        assert make(1, [2]) == cls(1, [2]) and make(3) == cls(3)

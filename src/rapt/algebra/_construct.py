@@ -2,10 +2,11 @@
 
 The algebra makes a coset, a subgroup or an intersection per step of the reducer's inner
 loop, where a frozen dataclass's own ``__init__`` (one ``object.__setattr__`` per field)
-costs more than the step's arithmetic. The constructors here fill the instance's
-``__dict__`` in one update instead, and are generated from ``dataclasses.fields(cls)`` when the module
-defining the class is imported: a field added to the class is a parameter of its fast
-constructor at once, so no caller can leave it unset without a TypeError.
+costs more than the step's arithmetic. The constructors here store the fields directly
+(through the slots' descriptors, or in one update of the instance's ``__dict__``), and are
+generated from ``dataclasses.fields(cls)`` when the module defining the class is imported:
+a field added to the class is a parameter of its fast constructor at once, so no caller
+can leave it unset without a TypeError.
 
 They skip ``__init__`` and ``__post_init__``: the caller vouches for the values (a
 representative known to be 4x4, a direction already unit).
@@ -32,9 +33,10 @@ P = ParamSpec("P")
 def _fields(cls: type) -> list[dataclasses.Field[Any]]:
     if not dataclasses.is_dataclass(cls):
         raise TypeError(f"{cls.__name__} is not a dataclass")
-    if "__slots__" in cls.__dict__:
-        raise TypeError(f"{cls.__name__} has slots: its instances have no __dict__ to fill")
     fields = list(dataclasses.fields(cls))
+    slots = cls.__dict__.get("__slots__")
+    if slots is not None and not {f.name for f in fields} <= set(slots):
+        raise TypeError(f"{cls.__name__}: fields that are not slots of the class itself")
     # the generated code's own names start with __c_ (and obj leads field_writer's)
     clash = [f.name for f in fields if f.name.startswith("__c_") or f.name == "obj"]
     if clash:
@@ -42,10 +44,23 @@ def _fields(cls: type) -> list[dataclasses.Field[Any]]:
     return fields
 
 
+def _store(cls: type, obj: str, names: list[str], scope: dict[str, Any]) -> list[str]:
+    """Lines storing each field of `names` in the instance `obj`."""
+    if "__slots__" in cls.__dict__:
+        # the slot's own descriptor: what a frozen class's __setattr__ stands in front of
+        for n in names:
+            scope[f"__c_set_{n}"] = cls.__dict__[n].__set__
+        return [f"__c_set_{n}({obj}, {n})" for n in names]
+    # One dict.update, not a store per key: stores into the fresh instance dict keep it a
+    # split (key-sharing) dict, on which CPython 3.11 does not specialise attribute reads
+    # (each read then costs about 2.5 times as much); update makes it a combined one.
+    return [f"{obj}.__dict__.update({', '.join(f'{n}={n}' for n in names)})"]
+
+
 def _compile(name: str, lead: list[str], fields: list[dataclasses.Field[Any]], body: list[str],
-             cls: type) -> Callable[..., Any]:
+             cls: type, scope: dict[str, Any]) -> Callable[..., Any]:
     """def name(*lead, *fields): body, each field's default (or factory) as __init__ has it."""
-    scope: dict[str, Any] = {"__c_new": object.__new__, "__c_cls": cls, "__c_missing": dataclasses.MISSING}
+    scope.update({"__c_new": object.__new__, "__c_cls": cls, "__c_missing": dataclasses.MISSING})
     params = list(lead)
     head: list[str] = []
     for f in fields:
@@ -64,13 +79,6 @@ def _compile(name: str, lead: list[str], fields: list[dataclasses.Field[Any]], b
     fn.__qualname__ = f"{cls.__qualname__}.{name}"
     fn.__module__ = cls.__module__
     return fn
-
-
-def _keywords(names: list[str]) -> str:
-    # One dict.update, not a store per key: stores into the fresh instance dict keep it a
-    # split (key-sharing) dict, on which CPython 3.11 does not specialise attribute reads
-    # (each read then costs about 2.5 times as much); update makes it a combined one.
-    return ", ".join(f"{n}={n}" for n in names)
 
 
 def fast_constructor(cls: Callable[P, T]) -> Callable[P, T]:
@@ -95,8 +103,9 @@ def fields_constructor(cls: type[T]) -> Callable[..., T]:
     every field, whatever __init__ takes)."""
     fields = _fields(cls)
     names = [f.name for f in fields]
-    body = ["__c_obj = __c_new(__c_cls)", f"__c_obj.__dict__.update({_keywords(names)})", "return __c_obj"]
-    fn = _compile("_make", [], fields, body, cls)
+    scope: dict[str, Any] = {}
+    body = ["__c_obj = __c_new(__c_cls)", *_store(cls, "__c_obj", names, scope), "return __c_obj"]
+    fn = _compile("_make", [], fields, body, cls, scope)
     fn.__doc__ = f"{cls.__name__}({', '.join(names)}) without __init__'s checks (generated from its fields)."
     return fn
 
@@ -106,7 +115,7 @@ def field_writer(cls: type[T]) -> Callable[..., None]:
     filled: for a class whose own checked __init__ ends by storing its fields."""
     fields = _fields(cls)
     names = [f.name for f in fields]
-    body = [f"obj.__dict__.update({_keywords(names)})"]
-    fn = _compile("_fill", ["obj"], fields, body, cls)
+    scope: dict[str, Any] = {}
+    fn = _compile("_fill", ["obj"], fields, _store(cls, "obj", names, scope), cls, scope)
     fn.__doc__ = f"Store {cls.__name__}'s fields ({', '.join(names)}) in obj (generated from its fields)."
     return fn

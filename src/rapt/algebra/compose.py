@@ -23,7 +23,7 @@ from .tolerance import DEFAULT_TOL, Tolerance
 __all__ = ["Composition", "compose_cosets", "product_dim", "product_subgroup", "intersect_subgroups"]
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Composition:
     """``coset``: the product as one coset, or None when it is not one; ``dim``: its dimension."""
 

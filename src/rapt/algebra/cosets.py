@@ -31,7 +31,7 @@ def _mul_inv(T: np.ndarray, a: np.ndarray) -> tuple[V.Mat, V.Vec]:
     return R, V.sub(tT, V.matvec(R, ta))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Coset:
     """The right coset ``group @ rep``; ``rep`` is one member (4x4)."""
 

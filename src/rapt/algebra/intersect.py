@@ -32,7 +32,7 @@ K = SubgroupKind
 _TURNS = sorted(range(-8, 9), key=abs)  # 0, -1, 1, -2, 2, ...
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Intersection:
     """Outcome of intersecting two cosets.
 

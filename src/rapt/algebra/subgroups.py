@@ -17,7 +17,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
 from enum import Enum
 
 import numpy as np
@@ -134,7 +133,7 @@ _KIND_DATA: dict[SubgroupKind, tuple[int, int, int, bool, bool, bool]] = {
 }
 
 
-@dataclass(frozen=True, eq=False, init=False)
+@dataclass(frozen=True, eq=False, init=False, slots=True)
 class Subgroup:
     """A displacement subgroup: ``kind`` plus geometric data in one frame.
 
@@ -184,12 +183,12 @@ class Subgroup:
         rd, ld, dim, _, _, _ = _KIND_DATA[kind]
         return _make(kind, pitch, u, c, dim, rd, ld, (ld, u if ld == 1 or ld == 2 else V.ZERO))
 
-    @cached_property
+    @property
     def direction(self) -> np.ndarray:
         """Unit axis (R, H, C, T(u), X, Y) or plane normal (T(P), G); zeros otherwise."""
         return _ro(self._u)
 
-    @cached_property
+    @property
     def point(self) -> np.ndarray:
         """A point on the axis (R, H, C) or the centre (S); zeros otherwise."""
         return _ro(self._c)
