@@ -17,6 +17,7 @@ demo: $(STAMP)
 	$(BIN)/rapt solve examples/peg_in_hole.rapt
 
 test: $(STAMP)
+	$(BIN)/python -m mypy
 	$(BIN)/python -m pytest
 
 bench: $(STAMP)
