@@ -18,6 +18,7 @@ from rapt.network.build import build_network
 from rapt.reduce.conflicts import emit, minimal_sources
 from rapt.reduce.engine import reduce_network
 from rapt.solve.actions import action_amounts
+from rapt.solve.pending import unsupported
 from rapt.solve.solver import model_scale, report_residue, solve_symbolic, describe_numeric_freedom
 from rapt.results import Checked, Solved
 from rapt.solve.result import Solution
@@ -79,6 +80,8 @@ def _check_source(source: str, filename: str, keep_tree: bool) -> Checked:
 def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None = None) -> Solution | None:
     """From a checked model to every body's pose in every situation."""
     options = options or SolveOptions()
+    if unsupported(model, diags):
+        return None
     scale = model_scale(model)
     tol = DEFAULT_TOL.scaled(scale)
     network = build_network(model)

@@ -58,12 +58,23 @@ class Code(Enum):
     GRASP_TWICE = "grasp-twice"
     GRASP_CYCLE = "grasp-cycle"
     RELEASE_NOT_HELD = "release-not-held"
+    # --- version 2: tolerance, amounts, offsets, parts, copies --------------------------
+    DUPLICATE_TOLER = "duplicate-toler"
+    TOLER_LATE = "toler-late"
+    BAD_TOLERANCE = "bad-tolerance"
+    UNKNOWN_AMOUNT = "unknown-amount"
+    NOT_AN_AMOUNT = "not-an-amount"
+    OFFSET_KINDS = "offset-kinds"
+    DUPLICATE_PART = "duplicate-part"
+    COPY_ROBOT = "copy-robot"
     # --- solving --------------------------------------------------------------------
     INCONSISTENT = "inconsistent"
     REDUNDANT = "redundant"
     UNRESOLVED = "unresolved"
     NOT_CONVERGED = "not-converged"
     MULTIPLE_SOLUTIONS = "multiple-solutions"
+    AMOUNT_UNSUPPORTED = "amount-unsupported"
+    TOLER_NOT_APPLIED = "toler-not-applied"
     # --- the command line -------------------------------------------------------------
     BAD_BRANCH = "bad-branch"
     BAD_OPTION = "bad-option"
@@ -72,7 +83,8 @@ class Code(Enum):
 
 
 # Registered and documented, not reported by this version: no message yet.
-RESERVED_CODES = frozenset({Code.ACTION_ON_WORLD, Code.NOT_CONVERGED, Code.MULTIPLE_SOLUTIONS})
+# copy-robot: COPY/ of a robot, reported once ROBOT/ is part of the language.
+RESERVED_CODES = frozenset({Code.ACTION_ON_WORLD, Code.NOT_CONVERGED, Code.MULTIPLE_SOLUTIONS, Code.COPY_ROBOT})
 
 
 def _fields(template: str) -> frozenset[str]:
@@ -136,7 +148,8 @@ EXPECTED_FEATURE_REF = Message("expected {what} (FEATURE OF BODY), found {found}
 EXPECTED_BODY_AFTER_OF = Message("expected the body after OF (in {feature} OF BODY), found {found}", C.SYNTAX)
 EXPECTED_OF = Message("expected OF after the feature {feature}, found {found}: "
                       "name the body it belongs to, as in {feature} OF BODY", C.SYNTAX)
-EXPECTED_DEFINITION_KIND = Message("expected POINT, VECTOR, BODY or a feature kind after '=', found {found}",
+EXPECTED_DEFINITION_KIND = Message("expected POINT, VECTOR, BODY, AMOUNT, COPY or a feature kind after '=', "
+                                   "found {found}",
                                    C.SYNTAX)
 EXPECTED_REFDIR = Message("expected REFDIR or the end of the statement ({form}), found {found}", C.SYNTAX)
 EXPECTED_PARLEL = Message("expected PARLEL ({form}), found {found}", C.SYNTAX)
@@ -149,6 +162,15 @@ NEEDS_DIRECTION = Message("{kind} needs its {direction} after the point: {form}"
 NEEDS_RADIUS = Message("a {kind} needs a radius after its axis: {form}", C.SYNTAX)
 NO_RADIUS = Message("unexpected number: a {kind} has no radius; the form is {form}", C.SYNTAX)
 FIX_FORMS = Message("FIX takes one body (FIX / B) or two features (FIX / F1 OF B1, F2 OF B2)", C.SYNTAX)
+EXPECTED_AMOUNT = Message("expected {what} (a number, or an amount use such as W, -W, 2*W + 3), found {found}",
+                          C.SYNTAX)
+EXPECTED_AMOUNT_NAME = Message("expected the amount's name after {number} *, as in {number}*W, found {found}",
+                               C.SYNTAX)
+EXPECTED_AMOUNT_OFFSET = Message("expected a number after {name} {sign}, as in {name} {sign} 3, found {found}",
+                                 C.SYNTAX)
+EXPECTED_STAR = Message("expected '*' between {number} and {name}: a multiple of an amount is written {number}*{name}",
+                        C.SYNTAX)
+EXPECTED_OFFSET = Message("expected OFFSET after the two features ({form}), found {found}", C.SYNTAX)
 STATEMENT_STARTS_WITH_A_WORD = Message("a statement starts with a word, not {found}", C.SYNTAX)
 DEFINITION_NEEDS_A_NAME = Message("a {kind} needs a name: NAME = {kind}/ ...", C.SYNTAX)
 MISSING_COMMA = Message("expected ',' between {what}", C.MISSING_COMMA)
@@ -200,6 +222,20 @@ GRASP_TWICE = Message("{holder} already holds {part} (grasped at line {line})", 
 GRASP_CYCLE = Message("GRASP / {holder}, {part} would make {part} carry its own holder", C.GRASP_CYCLE)
 RELEASE_NOT_HELD = Message("RELEASE / {holder}, {part}: {holder} does not hold {part}", C.RELEASE_NOT_HELD)
 
+# --- version 2: tolerance, amounts, offsets, parts, copies ----------------------------------
+DUPLICATE_TOLER = Message("a program has one TOLER/ statement; the first is at line {line}", C.DUPLICATE_TOLER)
+TOLER_LATE = Message("TOLER/ must come before the first relation (line {line})", C.TOLER_LATE)
+BAD_TOLERANCE = Message("a tolerance must be > 0, got {value}", C.BAD_TOLERANCE)
+UNKNOWN_AMOUNT = Message("unknown amount {name}{hint}", C.UNKNOWN_AMOUNT)
+NOT_AN_AMOUNT = Message("{name} is a {what}, not an amount (an amount is declared NAME = AMOUNT/ [value])",
+                        C.NOT_AN_AMOUNT)
+OFFSET_KINDS = Message("OFFSET is taken by AGAINST and COPLANAR of two faces, not by {relation} of {kind1} and {kind2}",
+                       C.OFFSET_KINDS)
+DUPLICATE_PART = Message("{action} names {part} twice", C.DUPLICATE_PART)
+# notes
+FIRST_TOLER = Text("the first TOLER/ is here")
+FIRST_RELATION = Text("the first relation is here")
+
 # --- solving (reduce/, solve/): the texts their call sites write today ------------------------
 INCONSISTENT = Message("these relations cannot all hold: {what}; violated by {size} (statements on lines {lines})",
                        C.INCONSISTENT)
@@ -216,6 +252,11 @@ INVOLVED = Text("involved: {statement}")
 REDUNDANT = Message("{statement} is redundant: the other relations already imply it", C.REDUNDANT)
 UNRESOLVED_AFTER_SYMBOLIC = Message("{statement} does not hold after the symbolic stage (off by {size}); not solved",
                                     C.UNRESOLVED)
+AMOUNT_UNSUPPORTED = Message("{statement} uses the unknown amount {name}, and solving for unknown amounts is not "
+                             "supported yet (it comes in a later version): give {name} a value "
+                             "({name} = AMOUNT/ value) or write a number", C.AMOUNT_UNSUPPORTED)
+TOLER_NOT_APPLIED = Message("TOLER/ is read but not applied yet: relations must still hold to rounding error "
+                            "(solving to within the tolerance comes in a later version)", C.TOLER_NOT_APPLIED)
 UNRESOLVED_NOT_A_COSET = Message("{statement} is not a coset relation; left to the numeric back end, not solved",
                                  C.UNRESOLVED)
 

@@ -23,10 +23,14 @@ from rapt.diagnostics import codes as msg
 from rapt.diagnostics.core import line_bits, packed_span
 from rapt.diagnostics.suggest import Suggester
 from rapt.model import frames
+from rapt.model.amount_uses import AmountUses
 from rapt.model.broken import DECLARING, Unknowns
+from rapt.model.copies import Copies
+from rapt.model.holding import Holding
 from rapt.relations import RELATIONS, RelationSpec
 from rapt.vocabulary import ActionKind, FeatureKind, RelationKind
 from rapt.model.model import Action, Body, Feature, FeatureRef, FeatureTable, Model, Relation, Situation
+from rapt.model.toler import toler_decl
 from rapt.syntax import ast as A
 from rapt.syntax.words import DIRECTION_NAME as _DIRECTION_NAME
 
@@ -37,6 +41,8 @@ _BLOCKS_KEPT = 1 << 12
 _MadeFeature = tuple[str, FeatureKind, np.ndarray, "float | None", int]
 _IDENTITY = np.eye(4)
 _IDENTITY.flags.writeable = False
+# the relations that take `, OFFSET, d` (between two faces)
+_OFFSET_KINDS = frozenset({RelationKind.AGAINST, RelationKind.COPLANAR})
 
 
 class ModelBuilder:
@@ -61,10 +67,14 @@ class ModelBuilder:
         self.waiting: list[A.Statement | A.RelationLine] = []  # relations, actions, SITU waiting for a body
         self.situation = 0
         self.situ_names: dict[int, tuple[str, Span, Span]] = {}  # index -> (name, SITU span, name span)
-        self.held: dict[tuple[str, str], Span] = {}   # (holder, part) -> GRASP span
         self.unknown = Unknowns()             # what statements that did not parse leave unknown
         self.suggest = Suggester()            # "did you mean" hints, within a budget per run
-        self.model = Model()
+        self.holding = Holding(diags, self.unknown, self.body_ref)   # who holds what (GRASP, RELEASE)
+        self.amounts = AmountUses(diags, self.top_names, self.unknown, self.suggest)
+        self.copies = Copies(self.bodies, self.unknown, self.body_ref)
+        self.toler: Span | None = None        # the first TOLER/ statement (or one that did not parse)
+        self.first_relation: Span | None = None   # of the relations taken in their turn
+        self.model = Model(amounts=self.amounts.amounts)
         # (point, direction, refdir) -> the read-only frame, shared by features of equal
         # geometry (an assembly repeats its parts); cleared when it grows past _FRAMES_KEPT.
         self.frames: dict[tuple[object, ...], np.ndarray] = {}
@@ -88,6 +98,21 @@ class ModelBuilder:
                 self.geometry[s.name.text] = s
         elif type(s) is A.Broken and s.what in DECLARING:
             self.unknown.declare(s)
+        elif isinstance(s, A.AmountDef):
+            self.amounts.declare(s, self.declare(s.name, "amount"))
+        elif isinstance(s, A.CopyDef):
+            unique = self.declare(s.name, "body")
+            if unique:
+                self.body_order.append(s.name.text)
+            self.copies.take(s, unique)
+        elif isinstance(s, A.TolerStmt):
+            late = self.first_relation or next((w.span for w in self.waiting
+                                                 if isinstance(w, (A.RelationStmt, A.RelationLine))), None)
+            decl = toler_decl(s, self.toler, late, self.diags)
+            self.toler = self.toler or s.span
+            self.model.tolerance = self.model.tolerance or decl
+        elif type(s) is A.Broken and s.what is A.Broke.TOLER:
+            self.toler = self.toler or s.span
         elif self.waiting or not self.ready(s):
             self.waiting.append(s)
         else:
@@ -101,9 +126,11 @@ class ModelBuilder:
                 self.diags.error(msg.ZERO_VECTOR, _span(g.value), what=f"the vector {g.name.text}")
         for decl, unique in self.waiting_bodies:
             self.add_body(decl, unique)
+        self.copies.finish(self.diags)
         for s in self.waiting:
             self.statement(s)
-        self.model.bodies = {name: self.bodies[name] for name in self.body_order}
+        bodies = self.bodies
+        self.model.bodies = {name: bodies[name] for name in self.body_order if name in bodies}
         self.name_situations()
         return self.model
 
@@ -153,10 +180,11 @@ class ModelBuilder:
         if isinstance(s, A.RelationStmt):
             if s.body is not None:
                 return s.body.text in built
-            return s.a is not None and s.b is not None and s.a.body.text in built and s.b.body.text in built
+            return s.a is not None and s.b is not None and s.a.body.text in built and s.b.body.text in built \
+                and self.amounts.known(s.offset)
         if isinstance(s, A.ActionStmt):
             return s.body.text in built and (s.feature is None or s.feature.body.text in built) \
-                and (s.other is None or s.other.text in built)
+                and all(p.text in built for p in s.parts) and self.amounts.known(s.amount)
         return True
 
     def resolve(self, v: A.Vec, what: str) -> tuple[float, float, float] | None:
@@ -310,11 +338,13 @@ class ModelBuilder:
     def statement(self, s: A.Statement | A.RelationLine) -> None:
         """A relation, action or SITU, in source order, all its bodies known or never to be."""
         if isinstance(s, (A.RelationStmt, A.RelationLine)):
+            if self.first_relation is None:
+                self.first_relation = s.span
             r = self.relation(s, self.situation)
             if r is not None:
                 self.model.relations.append(r)
         elif isinstance(s, A.ActionStmt):
-            a = self.action(s, self.situation, self.held)
+            a = self.action(s, self.situation)
             if a is not None:
                 self.model.actions.append(a)
             else:  # keep actions[i].situation == i for later stages
@@ -388,39 +418,23 @@ class ModelBuilder:
                                  r1=A.format_number(fa.radius), f2=f"{fb.name} OF {fb.body}",
                                  r2=A.format_number(fb.radius))
                 bad = True
+        offset = use = None
+        if s.offset is not None and not bad:
+            if s.kind not in _OFFSET_KINDS or fa.kind is not FeatureKind.FACE or fb.kind is not FeatureKind.FACE:
+                self.diags.error(msg.OFFSET_KINDS, s.offset.span, relation=s.kind.value, kind1=fa.kind.value,
+                                 kind2=fb.kind.value)
+                return None
+            offset, use, ok = self.amounts.resolve(s.offset)
+            bad = not ok
         if bad:
             return None
         return Relation(s.kind, situation, FeatureRef(fa.body, fa.name, fa), FeatureRef(fb.body, fb.name, fb),
-                        None, s.span, s.text)
+                        None, s.span, s.text, offset, use)
 
-    def action(self, s: A.ActionStmt, situation: int, held: dict[tuple[str, str], Span]) -> Action | None:
+    def action(self, s: A.ActionStmt, situation: int) -> Action | None:
         body = self.body_ref(s.body)
         if s.kind in (ActionKind.GRASP, ActionKind.RELEASE):
-            assert s.other is not None
-            part = self.body_ref(s.other)
-            if body is None or part is None:
-                return None
-            pair = (body.name, part.name)
-            if s.kind is ActionKind.GRASP:
-                if body.name == part.name:
-                    self.diags.error(msg.GRASP_SELF, s.other.span, body=body.name)
-                    return None
-                if pair in held and self.unknown.grasps_known:
-                    self.diags.report(Severity.ERROR, msg.GRASP_TWICE, s.span,
-                                      notes=((msg.GRASPED_HERE.format(), held[pair]),),
-                                      holder=body.name, part=part.name, line=held[pair].line)
-                    return None
-                if self.unknown.grasps_known and _carries(held, part.name, body.name):
-                    self.diags.error(msg.GRASP_CYCLE, s.span, holder=body.name, part=part.name)
-                    return None
-                held[pair] = s.span
-            else:
-                if pair not in held:
-                    if self.unknown.grasps_known:
-                        self.diags.error(msg.RELEASE_NOT_HELD, s.span, holder=body.name, part=part.name)
-                    return None
-                del held[pair]
-            return Action(s.kind, situation, body.name, None, None, part.name, s.span, s.text)
+            return self.holding.action(s, situation, body)
         ref = None
         if s.feature is not None:
             f = self.feature_ref(s.feature)
@@ -433,8 +447,12 @@ class ModelBuilder:
             ref = FeatureRef(f.body, f.name, f)
         if body is None:
             return None
-        amount = s.amount.value if s.amount is not None else None
-        return Action(s.kind, situation, body.name, ref, amount, None, s.span, s.text)
+        amount = use = None
+        if s.amount is not None:
+            amount, use, ok = self.amounts.resolve(s.amount)
+            if not ok:
+                return None
+        return Action(s.kind, situation, body.name, ref, amount, None, s.span, s.text, (), use)
 
 
 def _takes(spec: RelationSpec) -> str:
@@ -450,20 +468,6 @@ def _takes(spec: RelationSpec) -> str:
     if shape == "two":
         return msg.TAKES_TWO.format(relation=word, kinds=", ".join(kinds))
     return msg.TAKES_ANY.format(relation=word)
-
-
-def _carries(held: dict[tuple[str, str], Span], carrier: str, target: str) -> bool:
-    """True if `carrier` holds `target`, directly or through a chain of grasps."""
-    stack, seen = [carrier], {carrier}
-    while stack:
-        b = stack.pop()
-        for holder, part in held:
-            if holder == b and part not in seen:
-                if part == target:
-                    return True
-                seen.add(part)
-                stack.append(part)
-    return False
 
 
 def _shapes(decl: A.BodyDecl) -> tuple[A.LineShape, ...] | None:

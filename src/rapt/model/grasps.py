@@ -1,5 +1,7 @@
 """Who moves with whom: the periods of each grasp, and the bodies an action carries.
 
+`GRASP / H, P1, P2` grasps each part: one period per (holder, part), from the one GRASP.
+
 Model semantics (the language's GRASP and RELEASE), read by the network build, the final
 check and the numeric back end alike.
 
@@ -34,22 +36,31 @@ class GraspPeriod(NamedTuple):
 
 
 def grasp_periods(model: Model) -> list[GraspPeriod]:
-    """Every grasp of the program: closed ones in the order of their RELEASE, then open ones."""
+    """Every grasp of the program, one per (holder, part): closed ones in the order of their
+    RELEASE (a RELEASE's parts in its order), then open ones."""
     last = len(model.situations) - 1
     open_: dict[tuple[str, str], Action] = {}
     periods: list[GraspPeriod] = []
     for act in model.actions:
         if act.kind is ActionKind.GRASP:
-            assert act.other is not None
-            open_[(act.body, act.other)] = act
+            for part in _parts(act):
+                open_[(act.body, part)] = act
         elif act.kind is ActionKind.RELEASE:
-            assert act.other is not None
-            g = open_.pop((act.body, act.other), None)
-            if g is not None:
-                periods.append(GraspPeriod(act.body, act.other, g.situation + 1, act.situation, g))
+            for part in _parts(act):
+                g = open_.pop((act.body, part), None)
+                if g is not None:
+                    periods.append(GraspPeriod(act.body, part, g.situation + 1, act.situation, g))
     for (h, p), g in open_.items():
         periods.append(GraspPeriod(h, p, g.situation + 1, last, g))
     return periods
+
+
+def _parts(act: Action) -> tuple[str, ...]:
+    """The parts a GRASP or RELEASE names (an Action made by hand may give `other` only)."""
+    if act.parts:
+        return act.parts
+    assert act.other is not None
+    return (act.other,)
 
 
 def moved_together(actor: str, situation: int, periods: list[GraspPeriod]) -> set[str]:

@@ -15,6 +15,7 @@ from typing import Any, Iterator, Mapping
 import numpy as np
 
 from rapt.diagnostics import Span
+from rapt.model.amounts import Amount, AmountUse
 from rapt.vocabulary import ActionKind, FeatureKind, RelationKind
 
 
@@ -58,6 +59,10 @@ class FeatureTable(Mapping[str, Feature]):
     def values(self) -> tuple[Feature, ...]:  # type: ignore[override]
         return self._features
 
+    def remade(self, features: tuple[Feature, ...]) -> FeatureTable:
+        """A table of other features with the same names in the same order (a copy's)."""
+        return FeatureTable(self._index, features)
+
     def __repr__(self) -> str:
         return f"FeatureTable({dict(self)!r})"
 
@@ -67,6 +72,8 @@ class Body:
     name: str
     features: Mapping[str, Feature]  # by name, in declaration order (a dict or a FeatureTable)
     span: Span
+    # `NAME = COPY/ SOURCE`: the source body's name (the copy's features share its frames)
+    copy_of: str | None = None
 
 
 @dataclass(slots=True, unsafe_hash=True)
@@ -81,7 +88,11 @@ class FeatureRef:
 
 @dataclass(slots=True, unsafe_hash=True)
 class Relation:
-    """A relation stated in one situation. For FIX_BODY, `a` and `b` are None."""
+    """A relation stated in one situation. For FIX_BODY, `a` and `b` are None.
+
+    With `, OFFSET, d` (AGAINST and COPLANAR of two faces: a's face lies in b's plane moved
+    d mm along b's normal), `offset` is d when it is known (a number or a known amount's
+    use) and `offset_use` the use of an unknown amount otherwise; both None without one."""
 
     kind: RelationKind
     situation: int
@@ -90,6 +101,8 @@ class Relation:
     body: str | None              # FIX_BODY only
     span: Span
     text: str                     # the source statement, for messages
+    offset: float | None = None
+    offset_use: AmountUse | None = None
 
     @property
     def bodies(self) -> tuple[str, ...]:
@@ -103,8 +116,10 @@ class Relation:
 class Action:
     """The action that ends situation `situation` and starts `situation + 1`.
 
-    `amount` is in mm (MOVE_PARLEL) or degrees (TWIST) as written, or None when
-    unknown. For GRASP/RELEASE, `body` is the holder and `other` the part.
+    `amount` is in mm (MOVE_PARLEL) or degrees (TWIST) as written (a number, or a known
+    amount's use evaluated), or None when unknown; `use` is set when it is the use of an
+    unknown amount (`amount` is then None). For GRASP/RELEASE, `body` is the holder,
+    `parts` every part it names, in order, and `other` the first of them.
     """
 
     kind: ActionKind
@@ -115,6 +130,8 @@ class Action:
     other: str | None
     span: Span
     text: str
+    parts: tuple[str, ...] = ()
+    use: AmountUse | None = None
 
 
 @dataclass(slots=True, unsafe_hash=True)
@@ -124,12 +141,23 @@ class Situation:
     span: Span | None             # of its SITU statement, if any
 
 
+@dataclass(frozen=True, slots=True)
+class ToleranceDecl:
+    """`TOLER/ length [, angle]`: mm, and degrees as written (None when not given)."""
+
+    length: float
+    angle: float | None
+    span: Span
+
+
 @dataclass
 class Model:
     bodies: dict[str, Body] = field(default_factory=dict)
     situations: list[Situation] = field(default_factory=list)
     relations: list[Relation] = field(default_factory=list)
     actions: list[Action] = field(default_factory=list)  # actions[i].situation == i
+    tolerance: ToleranceDecl | None = None
+    amounts: dict[str, Amount] = field(default_factory=dict)  # in declaration order
 
     def feature(self, ref: FeatureRef) -> Feature:
         return ref.resolved or self.bodies[ref.body].features[ref.feature]

@@ -43,13 +43,15 @@ class _CosetCache:
         """The coset of b2a that r states, or None when its kind on these features is none."""
         A, B = fa.feature2body, fb.feature2body
         ka, kb = fa.kind, fb.kind
-        key = (r.kind, ka, kb, id(A), id(B))  # the kinds hash by identity (rapt.vocabulary)
+        d = r.offset   # a face offset moves the coset: it is part of the key
+        key = (r.kind, ka, kb, id(A), id(B), d)  # the kinds hash by identity (rapt.vocabulary)
         hit = self.by_id.get(key)
         if hit is None:
-            vkey = (r.kind, ka, kb, A.tobytes(), B.tobytes())
+            vkey = (r.kind, ka, kb, A.tobytes(), B.tobytes(), d)
             if vkey not in self.by_value:
                 variant = RELATIONS[r.kind].variant(ka, kb)
-                self.by_value[vkey] = None if variant.coset is None else variant.coset(A, B, variant.params(fa, fb))
+                self.by_value[vkey] = None if variant.coset is None else variant.coset(A, B,
+                                                                                      variant.params(fa, fb, d))
             hit = self.by_id[key] = (self.by_value[vkey], A, B)
         return hit[0]
 

@@ -72,7 +72,7 @@ def _vertex_jacobian(Wa: np.ndarray, Wb: np.ndarray, p: np.ndarray) -> Jacobian:
     return dot(d, za)[:, None], Ja, Jb, np.zeros((Wa.shape[0], 1, 0))
 
 
-def _shaft_radius(fa: FeatureLike, fb: FeatureLike) -> tuple[float, ...]:
+def _shaft_radius(fa: FeatureLike, fb: FeatureLike, offset: float | None) -> tuple[float, ...]:
     return (float(fb.radius or 0.0),)
 
 

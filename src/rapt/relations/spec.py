@@ -11,7 +11,7 @@ axis n (the final check evaluates thousands at once; a single statement is n = 1
                                              Jp (n, m, k) per parameter
 
 ``p`` (n, k) holds the variant's scalar parameters (`param_names`: a shaft's radius, a face
-offset). A residual is zero exactly when the relation holds, keeps orientation signs (an
+offset), which ``params(fa, fb, offset)`` reads from one statement. A residual is zero exactly when the relation holds, keeps orientation signs (an
 AGAINST written as a coplanarity would find mirror solutions), and its rows are lengths in
 mm or dimensionless direction differences (~rad), as `length_rows` says.
 """
@@ -44,10 +44,12 @@ class FeatureLike(Protocol):
     def radius(self) -> float | None: ...
 
 
-ParamsFn = Callable[[FeatureLike, FeatureLike], tuple[float, ...]]
+# params(fa, fb, offset): the parameters of one statement, from its two features (in the
+# variant's order) and its OFFSET distance (mm; None without one, or where it is not known)
+ParamsFn = Callable[[FeatureLike, FeatureLike, "float | None"], tuple[float, ...]]
 
 
-def _no_params(fa: FeatureLike, fb: FeatureLike) -> tuple[float, ...]:
+def _no_params(fa: FeatureLike, fb: FeatureLike, offset: float | None) -> tuple[float, ...]:
     return ()
 
 

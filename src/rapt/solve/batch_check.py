@@ -96,7 +96,7 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
         g.Pa.append(poses[(ra.body, s)])
         g.Pb.append(poses[(rb.body, s)])
         if g.params is not None:
-            g.params.append(g.variant.params(fa, fb))
+            g.params.append(g.variant.params(fa, fb, r.offset))
     F_all = _stacked(frames)
     for g in (body_fix, *groups.values()):
         table = np.frombuffer(g.rows, dtype=np.int64).reshape(-1, 3)  # the rows as they are, no copy

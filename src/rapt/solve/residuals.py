@@ -47,7 +47,7 @@ def relation_geometry(model: Model, r: Relation) -> RelationGeometry:
     swapped = variant.swapped(fa.kind, fb.kind)
     if swapped:
         fa, fb = fb, fa
-    params = np.array([variant.params(fa, fb)], dtype=float).reshape(1, len(variant.param_names))
+    params = np.array([variant.params(fa, fb, r.offset)], dtype=float).reshape(1, len(variant.param_names))
     return RelationGeometry(variant, fa.feature2body, fb.feature2body, swapped, params)
 
 

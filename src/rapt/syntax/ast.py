@@ -9,6 +9,12 @@ Names are upper case (the language is case-insensitive). Numbers are floats as
 written (mm or degrees). A place that takes a point or a vector holds a `Vec`:
 an inline `Triple` or a `Name` defined by POINT/ or VECTOR/.
 
+Version 2 adds TOLER/ (`TolerStmt`), AMOUNT/ (`AmountDef`), COPY/ (`CopyDef`), uses of
+amounts (`Use`, where an action's distance or angle or an OFFSET stands; a plain number
+there stays a `Number`), OFFSET on relations and several parts in GRASP and RELEASE. Their
+new fields on old nodes default to "absent" and are left out of `dump` when absent, so a
+program without them dumps as before.
+
 Statement nodes also keep `text`, the statement as written (continuation lines
 joined with one space, comment removed, stripped), for messages. A statement that did
 not parse is a `Broken` node in its place: what it would have defined, for the checker.
@@ -20,7 +26,7 @@ as indented text (the golden files in tests/data/parse/).
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import Enum
 from typing import Iterable, Iterator, Protocol, Sequence, Union, overload
 
@@ -29,6 +35,8 @@ from rapt.diagnostics.core import packed_span, slice_bits
 from rapt.vocabulary import ActionKind, FeatureKind, RelationKind
 
 NO_SPAN = Span(0, 0, 0, 0)
+# metadata of a version 2 field on a version 1 node: `dump` leaves it out at its default
+_V2 = {"omit_default": True}
 
 
 @dataclass(slots=True, unsafe_hash=True)
@@ -56,6 +64,21 @@ class Triple:
 
 
 Vec = Union[Triple, Name]
+
+
+@dataclass(slots=True, unsafe_hash=True)
+class Use:
+    """A use of an amount, `k*W + c`: the amount's name, k and c with the signs folded in
+    (`-W` is k = -1, `2*W - 3` is c = -3, `W` is k = 1, c = 0)."""
+
+    amount: Name
+    scale: float
+    offset: float
+    span: Span
+
+
+# What stands where an amount may: a plain number, or a use of an amount.
+Amount = Union[Number, Use]
 
 
 class GeometryKind(Enum):
@@ -180,7 +203,8 @@ class BodyDecl:
 
 @dataclass(slots=True, unsafe_hash=True)
 class RelationStmt:
-    """A relation; for FIX_BODY `a` and `b` are None and `body` is set."""
+    """A relation; for FIX_BODY `a` and `b` are None and `body` is set. `offset` is the
+    distance after `, OFFSET,` (AGAINST and COPLANAR), None without one."""
 
     kind: RelationKind
     a: FeatureRef | None
@@ -188,6 +212,7 @@ class RelationStmt:
     body: Name | None
     span: Span
     text: str
+    offset: Amount | None = field(default=None, metadata=_V2)
 
 
 class RelationLine:
@@ -199,6 +224,7 @@ class RelationLine:
 
     __slots__ = ("kind", "feature_a", "body_a", "feature_b", "body_b", "span", "text", "_at", "_cols")
     body: None = None  # as RelationStmt's: set only for FIX_BODY, which never comes this way
+    offset: None = None  # as RelationStmt's: a line with OFFSET never comes this way
 
     def __init__(self, kind: RelationKind, names: tuple[str, str, str, str], span: Span, text: str,
                  at: int, cols: tuple[int, ...]) -> None:
@@ -232,20 +258,57 @@ class RelationLine:
 
 @dataclass(slots=True, unsafe_hash=True)
 class ActionStmt:
-    """An action. For GRASP/RELEASE, `body` is the holder and `other` the part."""
+    """An action. For GRASP/RELEASE, `body` is the holder, `other` the first part and
+    `more_parts` the parts after it (`GRASP / H, P1, P2, P3`)."""
 
     kind: ActionKind
     body: Name
     feature: FeatureRef | None
-    amount: Number | None
+    amount: Amount | None
     other: Name | None
     span: Span
     text: str
+    more_parts: tuple[Name, ...] = field(default=(), metadata=_V2)
+
+    @property
+    def parts(self) -> tuple[Name, ...]:
+        """Every part a GRASP or RELEASE names, in order (empty for other actions)."""
+        return () if self.other is None else (self.other, *self.more_parts)
 
 
 @dataclass(slots=True, unsafe_hash=True)
 class SituStmt:
     name: Name
+    span: Span
+    text: str
+
+
+@dataclass(slots=True, unsafe_hash=True)
+class TolerStmt:
+    """`TOLER/ length [, angle]`: mm, and degrees as written."""
+
+    length: Number
+    angle: Number | None
+    span: Span
+    text: str
+
+
+@dataclass(slots=True, unsafe_hash=True)
+class AmountDef:
+    """`NAME = AMOUNT/` (unknown: `value` None) or `NAME = AMOUNT/ number` (known)."""
+
+    name: Name
+    value: Number | None
+    span: Span
+    text: str
+
+
+@dataclass(slots=True, unsafe_hash=True)
+class CopyDef:
+    """`NAME = COPY/ SOURCE`: a new body with the source body's features."""
+
+    name: Name
+    source: Name
     span: Span
     text: str
 
@@ -259,6 +322,7 @@ class Broke(Enum):
     ACTION = "action"          # MOVE or TWIST: it still ends its situation
     GRASP = "grasp"            # GRASP or RELEASE: it ends its situation; who holds what is unknown after it
     UNKNOWN = "unknown"        # an unknown statement word: it may have been an action
+    TOLER = "toler"            # TOLER/: a TOLER statement all the same (a second one is a duplicate)
 
 
 @dataclass(slots=True, unsafe_hash=True)
@@ -274,7 +338,8 @@ class Broken:
     span: Span
 
 
-Statement = Union[GeometryDef, BodyDecl, RelationStmt, ActionStmt, SituStmt, Broken]
+Statement = Union[GeometryDef, BodyDecl, RelationStmt, ActionStmt, SituStmt, TolerStmt, AmountDef, CopyDef,
+                  Broken]
 
 
 @dataclass(slots=True, unsafe_hash=True)
@@ -285,7 +350,7 @@ class Program:
 
 
 Node = Union[Program, GeometryDef, BodyDecl, FeatureDecl, RelationStmt, ActionStmt,
-             SituStmt, Broken, FeatureRef, Name, Number, Triple]
+             SituStmt, TolerStmt, AmountDef, CopyDef, Broken, FeatureRef, Name, Number, Triple, Use]
 
 
 def strip_positions(node: object) -> object:
@@ -321,6 +386,22 @@ def format_number(value: float) -> str:
     return repr(value)
 
 
+def format_use(use: Use) -> str:
+    """The canonical text of a use: `W`, `-W`, `2*W + 3`, `-0.5*W - 1` (it reads back as the
+    same scale and offset).
+
+    >>> format_use(Use(Name("W", NO_SPAN), 2.0, -3.0, NO_SPAN)), format_use(Use(Name("W", NO_SPAN), -1.0, 0.0, NO_SPAN))
+    ('2*W - 3', '-W')
+    """
+    k, c, name = use.scale, use.offset, use.amount.text
+    head = name if k == 1 else "-" + name if k == -1 else f"{format_number(k)}*{name}"
+    if c > 0:
+        return f"{head} + {format_number(c)}"
+    if c < 0:
+        return f"{head} - {format_number(-c)}"
+    return head
+
+
 def _span_text(span: Span) -> str:
     return f"@{span.line}:{span.column}-{span.end_line}:{span.end_column}"
 
@@ -340,6 +421,8 @@ def _dump(node: object, depth: int, label: str, out: list[str], spans: bool) -> 
         out.append(pad + f"Name {node.text}" + (f" {_span_text(node.span)}" if spans else ""))
     elif isinstance(node, Number):
         out.append(pad + f"Number {format_number(node.value)}" + (f" {_span_text(node.span)}" if spans else ""))
+    elif isinstance(node, Use):
+        out.append(pad + f"Use {format_use(node)}" + (f" {_span_text(node.span)}" if spans else ""))
     elif isinstance(node, Triple):
         vals = ", ".join(format_number(v) for v in node.values)
         out.append(pad + f"Triple ({vals})" + (f" {_span_text(node.span)}" if spans else ""))
@@ -361,6 +444,8 @@ def _dump(node: object, depth: int, label: str, out: list[str], spans: bool) -> 
             if f.name == "span":
                 continue
             value = getattr(node, f.name)
+            if f.metadata.get("omit_default") and value == f.default:
+                continue
             if not spans and (f.name == "text" or isinstance(value, Span)):
                 continue
             if f.name == "text":

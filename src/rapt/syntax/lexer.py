@@ -32,6 +32,9 @@ class Tok(Enum):
     COMMA = "','"
     SLASH = "'/'"
     EQUALS = "'='"
+    STAR = "'*'"       # k*W in an amount use
+    PLUS = "'+'"       # a sign with no digit after it: W + 3 (a signed number is one NUMBER)
+    MINUS = "'-'"
     END = "the end of the statement"
 
 
@@ -53,9 +56,12 @@ class Token(NamedTuple):
     def describe(self) -> str:
         if self.kind is Tok.END:
             return "the end of the statement"
-        if self.kind in (Tok.COMMA, Tok.SLASH, Tok.EQUALS):
+        if self.kind in _PUNCTUATION:
             return str(self.kind.value)
         return self.value
+
+
+_PUNCTUATION = frozenset({Tok.COMMA, Tok.SLASH, Tok.EQUALS, Tok.STAR, Tok.PLUS, Tok.MINUS})
 
 
 @dataclass(frozen=True)
@@ -73,9 +79,13 @@ _TOKEN = re.compile(
     r"|(?P<number>[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)"
     r"|(?P<notfinite>[+-]?(?:[nN][aA][nN]|[iI][nN][fF](?:[iI][nN][iI][tT][yY])?)(?![A-Za-z0-9_]))"
     r"|(?P<name>[A-Za-z][A-Za-z0-9_]*)"
-    r"|(?P<punct>[,/=])"
+    r"|(?P<punct>[,/=*+-])"
 )
-_PUNCT = {",": Tok.COMMA, "/": Tok.SLASH, "=": Tok.EQUALS}
+# A sign followed by a digit (or '.' and a digit) is part of the number, as ever: `-3.5`
+# and `W -3` each hold one NUMBER, so coordinates keep their signs. Only a sign that is
+# not followed by one is a PLUS or MINUS of its own (`W - 3`, `-W`): the amount-use parser
+# reads both forms (rapt.syntax.statement).
+_PUNCT = {",": Tok.COMMA, "/": Tok.SLASH, "=": Tok.EQUALS, "*": Tok.STAR, "+": Tok.PLUS, "-": Tok.MINUS}
 _RUN_SHOWN = 20   # characters of a bad run a message quotes
 
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 from rapt.relations import ACTIONS, RELATIONS
 from rapt.vocabulary import ActionKind, RelationKind
 from rapt.syntax import ast as A
-from rapt.syntax.ast import format_number
+from rapt.syntax.ast import format_number, format_use
 
 
 def _vec(v: A.Vec) -> str:
@@ -18,6 +18,10 @@ def _vec(v: A.Vec) -> str:
 
 def _ref(r: A.FeatureRef) -> str:
     return f"{r.feature.text} OF {r.body.text}"
+
+
+def _amount(a: A.Amount) -> str:
+    return format_number(a.value) if isinstance(a, A.Number) else format_use(a)
 
 
 def print_feature(f: A.FeatureDecl) -> str:
@@ -46,12 +50,13 @@ def print_statement(s: A.Statement) -> str:
             assert s.body is not None
             return f"{word} / {s.body.text}"
         assert s.a is not None and s.b is not None
-        return f"{word} / {_ref(s.a)}, {_ref(s.b)}"
+        offset = "" if s.offset is None else f", OFFSET, {_amount(s.offset)}"
+        return f"{word} / {_ref(s.a)}, {_ref(s.b)}{offset}"
     if isinstance(s, A.ActionStmt):
         spec = ACTIONS[s.kind]
         if not spec.moves:  # GRASP, RELEASE
             assert s.other is not None
-            return f"{spec.keyword} / {s.body.text}, {s.other.text}"
+            return f"{spec.keyword} / {', '.join(n.text for n in (s.body, *s.parts))}"
         if s.feature is None:
             return f"{spec.keyword} / {s.body.text}"
         parts = [s.body.text]
@@ -59,10 +64,18 @@ def print_statement(s: A.Statement) -> str:
             parts.append("PARLEL")
         parts.append(_ref(s.feature))
         if s.amount is not None:
-            parts.append(format_number(s.amount.value))
+            parts.append(_amount(s.amount))
         return f"{spec.keyword} / {', '.join(parts)}"
     if isinstance(s, A.SituStmt):
         return f"SITU / {s.name.text}"
+    if isinstance(s, A.TolerStmt):
+        angle = "" if s.angle is None else f", {format_number(s.angle.value)}"
+        return f"TOLER/ {format_number(s.length.value)}{angle}"
+    if isinstance(s, A.AmountDef):
+        value = "" if s.value is None else f" {format_number(s.value.value)}"
+        return f"{s.name.text} = AMOUNT/{value}"
+    if isinstance(s, A.CopyDef):
+        return f"{s.name.text} = COPY/ {s.source.text}"
     raise AssertionError(f"not a statement: {s!r}")
 
 

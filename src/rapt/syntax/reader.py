@@ -101,7 +101,7 @@ def _broken(stmt: Statement, body: _OpenBody | None) -> tuple[A.Broken | None, _
         defined = None if name is None else name.text
         if word == "BODY":
             return None, _Block(name)
-        if word in ("POINT", "VECTOR"):
+        if word in ("POINT", "VECTOR", "AMOUNT", "COPY"):   # a top-level name (a COPY's: a body)
             return (None if defined is None else A.Broken(A.Broke.NAME, defined, None, span)), None
         if word in FEATURE_WORDS:
             return (None if body is None else A.Broken(A.Broke.FEATURE, defined, inside, span)), None
@@ -111,6 +111,8 @@ def _broken(stmt: Statement, body: _OpenBody | None) -> tuple[A.Broken | None, _
     head = toks[0].value if toks and toks[0].kind is Tok.NAME else None
     if head in ACTION_HEADS:
         return A.Broken(A.Broke.GRASP if head in ("GRASP", "RELEASE") else A.Broke.ACTION, None, None, span), None
+    if head == "TOLER":
+        return A.Broken(A.Broke.TOLER, None, None, span), None
     if head in ALL_HEADS:
         return None, None
     return A.Broken(A.Broke.UNKNOWN, None, inside, span), None
@@ -225,6 +227,9 @@ class StatementReader:
                         else:
                             body.add(defined)
                     else:
+                        if type(defined) is A.CopyDef and body is not None and not body.interrupted:
+                            diags.error(msg.STATEMENT_IN_BODY, stmt.span, statement="COPY/")
+                            body.interrupted = True
                         yield defined
                     continue
                 if first.kind is not Tok.NAME:
@@ -261,6 +266,8 @@ class StatementReader:
                     yield p.relation(first)
                 elif head in ACTION_HEADS:
                     yield p.action(first)
+                elif head == "TOLER":
+                    yield p.toler(first)
                 else:
                     yield p.situ(first)
             except Abandon:

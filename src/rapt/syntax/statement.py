@@ -16,7 +16,10 @@ from rapt.vocabulary import ActionKind, FeatureKind, RelationKind
 from rapt.syntax import ast as A
 from rapt.syntax.lexer import RESERVED, Statement, Tok, Token
 from rapt.syntax.words import (ACTION_HEADS, DEFINITION_WORDS, DIRECTION_NAME, FEATURE_FORMS, FEATURE_WORDS,
-                               RELATION_HEADS)
+                               OFFSET_WORD, RELATION_HEADS)
+
+# the relations whose form names OFFSET (the model says which feature kinds take it)
+_OFFSET_FORM = frozenset({RelationKind.AGAINST, RelationKind.COPLANAR})
 
 
 class Abandon(Exception):
@@ -98,6 +101,58 @@ class StatementParser:
         self.advance()
         return A.Number(tok.number, tok.span)
 
+    def signed_number(self, what: str) -> A.Number:
+        """A number, or `-` and a number (`- 3`: a sign apart from its digits)."""
+        start = self.peek()
+        if start.kind is not Tok.MINUS:
+            return self.number(what)
+        self.advance()
+        n = self.number(what)
+        return A.Number(-n.value, start.span.to(n.span))
+
+    def amount(self, what: str) -> A.Amount:
+        """What stands where an amount may: a plain number, or a use of an amount
+        ``[k *] [-] NAME [(+|-) c]`` (k and c numbers; a `-` may stand before k too).
+
+        The lexer keeps a sign with the digits after it, so the offset c comes either as a
+        PLUS or MINUS and a number (`W - 3`) or as one signed number (`W -3`, `W+3`)."""
+        start = self.peek()
+        sign = 1.0
+        if start.kind is Tok.MINUS:
+            self.advance()
+            sign = -1.0
+        tok = self.peek()
+        if tok.kind is Tok.NUMBER:
+            self.advance()
+            after = self.peek()
+            if after.kind is Tok.NAME:
+                raise self.fail(msg.EXPECTED_STAR, after.span, number=tok.text, name=after.value)
+            if after.kind is not Tok.STAR:
+                return A.Number(sign * tok.number, start.span.to(tok.span))
+            self.advance()
+            sign *= tok.number
+            if self.peek().kind is Tok.MINUS:
+                self.advance()
+                sign = -sign
+            if self.peek().kind is not Tok.NAME:
+                raise self.expected(msg.EXPECTED_AMOUNT_NAME, number=tok.text)
+        elif tok.kind is not Tok.NAME:
+            raise self.expected(msg.EXPECTED_AMOUNT, what=what)
+        name = self.name("the amount")
+        offset, end = 0.0, name.span
+        nxt = self.peek()
+        if nxt.kind is Tok.PLUS or nxt.kind is Tok.MINUS:
+            self.advance()
+            c = self.peek()
+            if c.kind is not Tok.NUMBER:
+                raise self.expected(msg.EXPECTED_AMOUNT_OFFSET, sign=nxt.text, name=name.text)
+            self.advance()
+            offset, end = (c.number if nxt.kind is Tok.PLUS else -c.number), c.span
+        elif nxt.kind is Tok.NUMBER and nxt.text[0] in "+-":
+            self.advance()
+            offset, end = nxt.number, nxt.span
+        return A.Use(name, sign, offset, start.span.to(end))
+
     def coordinate(self, axis: str, what: str) -> float:
         tok = self.peek()
         if tok.kind is not Tok.NUMBER:
@@ -152,7 +207,7 @@ class StatementParser:
             raise self.expected(msg.EXPECTED_SLASH, head=head.value)
 
     # --- statements ---------------------------------------------------------
-    def definition(self) -> A.GeometryDef | A.FeatureDecl | A.Name:
+    def definition(self) -> A.GeometryDef | A.FeatureDecl | A.AmountDef | A.CopyDef | A.Name:
         """`NAME = KIND/ ...`. Returns a bare Name for `NAME = BODY/`."""
         name = self.name("a name")
         self.advance()  # '='
@@ -169,6 +224,14 @@ class StatementParser:
             self.end("NAME = BODY/ (its features follow on the next lines, then TERBOD)")
             return name
         self.slash(word)
+        if kind == "AMOUNT":
+            known = None if self.peek().kind is Tok.END else self.signed_number("the amount's value")
+            self.end("NAME = AMOUNT/ [value]")
+            return A.AmountDef(name, known, self.span, self.text)
+        if kind == "COPY":
+            source = self.name("the body to copy")
+            self.end("NAME = COPY/ BODY")
+            return A.CopyDef(name, source, self.span, self.text)
         if kind in ("POINT", "VECTOR"):
             gkind = A.GeometryKind(kind)
             value = self.vec(f"the {kind.lower()}")
@@ -229,12 +292,22 @@ class StatementParser:
                 return A.RelationStmt(RelationKind.FIX_BODY, None, None, body, self.span, self.text)
             if first.kind is Tok.NAME and after.kind is Tok.COMMA and self.peek(3).kind is not Tok.NAME:
                 raise self.fail(msg.FIX_FORMS, self.span)
-        form = f"{head.value} / F1 OF B1, F2 OF B2"
+        form = f"{head.value} / F1 OF B1, F2 OF B2" + (", OFFSET, d" if kind in _OFFSET_FORM else "")
         a = self.feature_ref("the first feature")
         self.comma("the two features")
         b = self.feature_ref("the second feature")
+        offset = None
+        after = self.peek(1)
+        if self.peek().kind is Tok.COMMA and (kind in _OFFSET_FORM or (after.kind is Tok.NAME
+                                                                       and after.value == OFFSET_WORD)):
+            self.advance()
+            if not self.at_word(OFFSET_WORD):
+                raise self.expected(msg.EXPECTED_OFFSET, form=form)
+            self.advance()
+            self.comma("OFFSET and the distance")
+            offset = self.amount("the offset")
         self.end(form)
-        return A.RelationStmt(kind, a, b, None, self.span, self.text)
+        return A.RelationStmt(kind, a, b, None, self.span, self.text, offset)
 
     def action(self, head: Token) -> A.ActionStmt:
         kind = ACTION_HEADS[head.value]
@@ -243,8 +316,11 @@ class StatementParser:
             holder = self.name("the holder")
             self.comma("the holder and the part")
             part = self.name("the part it holds")
-            self.end(f"{head.value} / HOLDER, PART")
-            return A.ActionStmt(kind, holder, None, None, part, self.span, self.text)
+            more: list[A.Name] = []
+            while self.peek().kind is not Tok.END:
+                self.comma("the parts")
+                more.append(self.name("the part it holds"))
+            return A.ActionStmt(kind, holder, None, None, part, self.span, self.text, tuple(more))
         body = self.name("the body to move")
         if kind is ActionKind.MOVE:
             if self.peek().kind is Tok.END:
@@ -265,9 +341,19 @@ class StatementParser:
         amount = None
         if self.peek().kind is not Tok.END:
             self.comma(f"the feature and {amount_name}")
-            amount = self.number(amount_name)
+            amount = self.amount(amount_name)
         self.end(form)
         return A.ActionStmt(kind, body, feature, amount, None, self.span, self.text)
+
+    def toler(self, head: Token) -> A.TolerStmt:
+        self.slash(head)
+        length = self.number("the length tolerance (mm)")
+        angle = None
+        if self.peek().kind is not Tok.END:
+            self.comma("the length and the angle")
+            angle = self.number("the angle tolerance (degrees)")
+        self.end("TOLER/ length [, angle]")
+        return A.TolerStmt(length, angle, self.span, self.text)
 
     def situ(self, head: Token) -> A.SituStmt:
         self.slash(head)

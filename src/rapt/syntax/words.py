@@ -8,10 +8,12 @@ from rapt.vocabulary import ActionKind, FeatureKind, RelationKind
 # MOVE ..., PARLEL are told apart from FIX and MOVE by their arguments)
 RELATION_HEADS: dict[str, RelationKind] = dict(RELATION_KEYWORDS)
 ACTION_HEADS: dict[str, ActionKind] = dict(ACTION_KEYWORDS)
-OTHER_HEADS = ("SITU", "TERBOD", "FINI")
+OTHER_HEADS = ("SITU", "TOLER", "TERBOD", "FINI")
 ALL_HEADS = tuple(RELATION_HEADS) + tuple(ACTION_HEADS) + OTHER_HEADS
 FEATURE_WORDS = {k.value: k for k in FeatureKind}
-DEFINITION_WORDS = ("POINT", "VECTOR", "BODY") + tuple(FEATURE_WORDS)
+DEFINITION_WORDS = ("POINT", "VECTOR", "BODY", "AMOUNT", "COPY") + tuple(FEATURE_WORDS)
+# the word that may follow a relation's two features (AGAINST and COPLANAR of two faces)
+OFFSET_WORD = "OFFSET"
 
 # The direction argument's name per feature kind, for messages.
 DIRECTION_NAME = {

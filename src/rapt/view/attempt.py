@@ -80,8 +80,8 @@ def marked_features(model: Model, lines: set[int]) -> dict[int, frozenset[tuple[
             if a.feature is not None:
                 marks: set[tuple[str, str | None]] = {(a.feature.body, a.feature.feature)}
             else:
-                marks = {(a.body, None)} | ({(a.other, None)} if a.other and a.kind in (ActionKind.GRASP,
-                                                                                      ActionKind.RELEASE) else set())
+                parts = (a.parts or (a.other,)) if a.other and a.kind in (ActionKind.GRASP, ActionKind.RELEASE) else ()
+                marks = {(a.body, None)} | {(p, None) for p in parts}
             for k in (a.situation, a.situation + 1):
                 out.setdefault(k, set()).update(marks)
     return {k: frozenset(v) for k, v in out.items()}

@@ -1,0 +1,80 @@
+"""The model builder's amounts: their declarations and the uses that name them.
+
+`AmountUses.declare` takes `NAME = AMOUNT/ [value]`; `AmountUses.resolve` gives what a
+place that takes an amount holds: a known number (a plain number, or `k*G + c` of a known
+G evaluated), or the `AmountUse` of an unknown amount. A use that names no amount is
+reported: `not-an-amount` for a point, vector or body, `unknown-amount` otherwise (with a
+hint), nothing for a name whose declaration did not parse (rapt.model.broken).
+
+>>> from rapt.diagnostics import Diagnostics
+>>> from rapt.diagnostics.suggest import Suggester
+>>> from rapt.model.broken import Unknowns
+>>> from rapt.syntax import ast as A
+>>> d = Diagnostics(); uses = AmountUses(d, {}, Unknowns(), Suggester())
+>>> s = Span(1, 1, 1, 2)
+>>> uses.declare(A.AmountDef(A.Name("G", s), A.Number(12.5, s), s, "G = AMOUNT/ 12.5"), True)
+>>> uses.resolve(A.Use(A.Name("G", s), 2.0, -3.0, s))
+(22.0, None, True)
+>>> uses.resolve(A.Use(A.Name("GG", s), 1.0, 0.0, s)), d.items[0].message
+((None, None, False), 'unknown amount GG; did you mean G?')
+"""
+from __future__ import annotations
+
+from rapt.diagnostics import Diagnostics, Span
+from rapt.diagnostics import codes as msg
+from rapt.diagnostics.suggest import Suggester
+from rapt.model.amounts import Amount, AmountUse
+from rapt.model.broken import Unknowns
+from rapt.syntax import ast as A
+
+__all__ = ["AmountUses", "Resolved"]
+
+# (the known value or None, the use of an unknown amount or None, False when reported)
+Resolved = tuple["float | None", "AmountUse | None", bool]
+
+
+class AmountUses:
+    """The amounts declared so far (`amounts`, in declaration order: the model's) and the
+    check of each use. `top_names` is the builder's namespace of points, vectors, bodies
+    and amounts (name -> (what, span)), read for `not-an-amount`."""
+
+    __slots__ = ("diags", "top_names", "unknown", "suggest", "amounts")
+
+    def __init__(self, diags: Diagnostics, top_names: dict[str, tuple[str, Span]], unknown: Unknowns,
+                 suggest: Suggester) -> None:
+        self.diags = diags
+        self.top_names = top_names
+        self.unknown = unknown
+        self.suggest = suggest
+        self.amounts: dict[str, Amount] = {}
+
+    def declare(self, s: A.AmountDef, unique: bool) -> None:
+        """An AMOUNT/ statement whose name the builder declared (`unique`: the first of it)."""
+        if unique:
+            value = None if s.value is None else s.value.value
+            self.amounts[s.name.text] = Amount(s.name.text, value, s.name.span)
+
+    def known(self, a: A.Amount | None) -> bool:
+        """True if the amount `a` names (if any) is declared by now: a use waits until it is."""
+        if a is None or isinstance(a, A.Number):
+            return True
+        return a.amount.text in self.amounts
+
+    def resolve(self, a: A.Amount) -> Resolved:
+        """What stands at a place that takes an amount (see the module's text)."""
+        if isinstance(a, A.Number):
+            return a.value, None, True
+        name = a.amount.text
+        decl = self.amounts.get(name)
+        if decl is None:
+            if name not in self.unknown.names:
+                what = self.top_names.get(name)
+                if what is not None:
+                    self.diags.error(msg.NOT_AN_AMOUNT, a.amount.span, name=name, what=what[0])
+                else:
+                    self.diags.error(msg.UNKNOWN_AMOUNT, a.amount.span, name=name,
+                                     hint=self.suggest(name, self.amounts))
+            return None, None, False
+        if decl.value is not None:
+            return a.scale * decl.value + a.offset, None, True
+        return None, AmountUse(name, a.scale, a.offset, a.span), True
