@@ -9,19 +9,21 @@ Poses: ``{(body, situation): 4x4 body2world}`` (column-vector convention).
 
 Residual conventions (world frames W = body2world @ feature2body; o = origin, z = z axis):
 
-- AGAINST face/face:  z1 + z2 (normals opposed), (o2 - o1).z1 (planes coincide).
+- AGAINST face/face:  z1 + z2 (normals opposed), (o2 - o1).z1 (planes coincide); with
+  `OFFSET, d` ("F1 in F2's plane moved d along F2's normal"): (o1 - o2).z2 - d instead.
 - AGAINST face/shaft: a.n (axis parallel to the plane), (o_s - o_f).n - r (the axis at
   distance r on the side the face normal points to).
 - AGAINST face/edge:  e.n, (o_e - o_f).n.      AGAINST face/vertex: (o_v - o_f).n.
 - FITS shaft/hole:    z1 + z2, the part of o2 - o1 perpendicular to z1.
-- COPLANAR:           z1 - z2, (o2 - o1).z1.
+- COPLANAR:           z1 - z2, (o2 - o1).z1; with `OFFSET, d`: (o1 - o2).z2 - d instead.
 - COAXIAL:            z1 - z2, the part of o2 - o1 perpendicular to z1.
 - PARLEL:             z1 - z2.
 - FIX features:       R1 - R2 (9 entries), o1 - o2.    FIX / B: R - I, p.
 - Actions between situation k and k+1, with D = P_k^-1 P_(k+1) of the mover (body coords):
   MOVE: nothing; MOVE PARLEL F [d]: R_D - I, t_D minus its part along z_F [, t_D.z_F - d];
   TWIST F [a]: with G = F^-1 D F: t_G, G e_z - e_z [, G00 - cos a, G10 - sin a].
-  Every body the action carries (its grasp component): (P_m^-1 P_x) constant across the step.
+  Every body the action carries (its grasp component, each part of a GRASP with several):
+  (P_m^-1 P_x) constant across the step.
   Every other body (and every body for GRASP / RELEASE): P_k - P_(k+1).
 
 All residuals are polynomials in the pose entries (inverses are written as rigid inverses),
@@ -140,7 +142,15 @@ def _relation_block(model: Model, rel) -> _Block:
 
     kind = rel.kind
     F = FeatureKind
-    if kind is RelationKind.AGAINST:
+    offset = rel.offset
+    if offset is not None:   # AGAINST or COPLANAR of two faces, the model checked
+        sign = 1.0 if kind is RelationKind.AGAINST else -1.0
+
+        def fn(P, d=float(offset), sign=sign):
+            W1, W2 = frames(P)
+            z1, z2 = W1[:3, 2], W2[:3, 2]
+            return [("A", z1 + sign * z2), ("L", np.atleast_1d((W1[:3, 3] - W2[:3, 3]) @ z2 - d))]
+    elif kind is RelationKind.AGAINST:
         if ka is F.FACE and kb is F.FACE:
             def fn(P):
                 W1, W2 = frames(P)
@@ -230,12 +240,14 @@ def _grasp_components(model: Model) -> list[dict[str, frozenset[str]]]:
             for x in seen:
                 comp[x] = fs
         out.append(comp)
-        if act.kind is ActionKind.GRASP and act.other is not None:
-            pairs.append(frozenset({act.body, act.other}))
-        elif act.kind is ActionKind.RELEASE and act.other is not None:
-            key = frozenset({act.body, act.other})
-            if key in pairs:
-                pairs.remove(key)
+        parts = act.parts or ((act.other,) if act.other is not None else ())
+        for part in parts:
+            if act.kind is ActionKind.GRASP:
+                pairs.append(frozenset({act.body, part}))
+            elif act.kind is ActionKind.RELEASE:
+                key = frozenset({act.body, part})
+                if key in pairs:
+                    pairs.remove(key)
     return out
 
 

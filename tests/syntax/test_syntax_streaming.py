@@ -31,11 +31,11 @@ def model_summary(model: Model | None) -> object:
     if model is None:
         return None
     bodies = [
-        (b.name, b.span, [(f.name, f.kind, f.body, f.radius, f.span, np.asarray(f.feature2body).tolist())
-                          for f in b.features.values()])
+        (b.name, b.span, b.copy_of, [(f.name, f.kind, f.body, f.radius, f.span, np.asarray(f.feature2body).tolist())
+                                     for f in b.features.values()])
         for b in model.bodies.values()
     ]
-    return bodies, model.relations, model.actions, model.situations
+    return bodies, model.relations, model.actions, model.situations, model.tolerance, list(model.amounts.items())
 
 
 def diagnostics_summary(checked: object) -> list[object]:
@@ -120,6 +120,26 @@ def test_errors_are_the_same_streamed() -> None:
     assert_same_check(BODY_A + BODY_A + GEOMETRY + BODY_B + RELATIONS)                  # duplicate body
     assert_same_check(BODY_A + "FIX / A\nFIX / A,\n" + BODY_B + GEOMETRY + RELATIONS)  # syntax error: no model
     assert_same_check("N = VECTOR/ 0, 0, 0\n" + BODY_B + "P = POINT/ 1, 2, 3\n")        # zero vector by name
+
+
+def test_version_2_statements_check_the_same_streamed() -> None:
+    from tests.syntax.test_syntax_v2 import V2_PROGRAM
+
+    assert_same_check(V2_PROGRAM)
+    # declared after their use: an amount, a copy's source, a copy of a copy
+    uses = "AGAINST / BOT OF P3, TOP OF A, OFFSET, 2*K\nMOVE / P3, PARLEL, BOT OF P3, -K\nGRASP / A, P3, P2\n"
+    tail = "P2 = COPY/ B\nK = AMOUNT/ 4\n"
+    for source in (BODY_A + "P3 = COPY/ P2\n" + uses + GEOMETRY + BODY_B + tail,
+                   "TOLER/ 1e-3\n" + uses + tail + "P3 = COPY/ P2\n" + BODY_B + GEOMETRY + BODY_A,
+                   "TOLER/ 1e-3, 0.01\nW = AMOUNT/\n" + BODY_A + GEOMETRY + BODY_B + tail + "P3 = COPY/ P2\n"
+                   + uses.replace("2*K", "W - 1")):
+        assert_same_check(source)
+        checked = check_source(source, "p.rapt", keep_tree=False)
+        assert not checked.diagnostics.has_errors, checked.diagnostics.items
+        assert checked.model is not None and checked.model.bodies["P3"].copy_of == "P2"
+    # and their mistakes, waiting or not
+    assert_same_check(uses + BODY_A + GEOMETRY + BODY_B + "P2 = COPY/ BB\nP3 = COPY/ P2\nTOLER/ 0\n")
+    assert_same_check(BODY_A + "FIX / A\nTOLER/ 1\nTOLER/ 2\n" + uses + BODY_B + GEOMETRY + tail)
 
 
 def test_relation_lines_with_problems_are_reported_the_same_streamed() -> None:

@@ -194,8 +194,8 @@ DUPLICATE_SITU = Message("situation {name} is already named (situation {index})"
 SITU_RENAMED = Message("situation {index} is already named {name}", C.SITU_RENAMED)
 # hints: appended to the message they complete
 DID_YOU_MEAN = Text("; did you mean {name}?")
-NOT_A_VECTOR = Text("; {name} is a {what}, not a point or vector")
-NOT_A_BODY = Text("; {name} is a {what}, not a body")
+NOT_A_VECTOR = Text("; {name} is {what}, not a point or vector")   # what: "a body", "an amount"
+NOT_A_BODY = Text("; {name} is {what}, not a body")
 ACCEPTED_KINDS = Text(" ({kinds})")
 # what a relation takes (filled from rapt.relations' table by model.build)
 TAKES_PAIR = Text("{relation} takes a {first} and a {others}")
@@ -203,7 +203,7 @@ TAKES_SAME = Text("{relation} takes two {kind}s")
 TAKES_TWO = Text("{relation} takes two of {kinds}")
 TAKES_ANY = Text("{relation} takes any two features")
 # notes
-FIRST_DEFINED_AS = Text("{name} is first defined here, as a {what}")
+FIRST_DEFINED_AS = Text("{name} is first defined here, as {what}")   # what: "a point", "an amount"
 FIRST_DEFINED = Text("{name} is first defined here")
 GRASPED_HERE = Text("grasped here")
 
@@ -227,7 +227,7 @@ DUPLICATE_TOLER = Message("a program has one TOLER/ statement; the first is at l
 TOLER_LATE = Message("TOLER/ must come before the first relation (line {line})", C.TOLER_LATE)
 BAD_TOLERANCE = Message("a tolerance must be > 0, got {value}", C.BAD_TOLERANCE)
 UNKNOWN_AMOUNT = Message("unknown amount {name}{hint}", C.UNKNOWN_AMOUNT)
-NOT_AN_AMOUNT = Message("{name} is a {what}, not an amount (an amount is declared NAME = AMOUNT/ [value])",
+NOT_AN_AMOUNT = Message("{name} is {what}, not an amount (an amount is declared NAME = AMOUNT/ [value])",
                         C.NOT_AN_AMOUNT)
 OFFSET_KINDS = Message("OFFSET is taken by AGAINST and COPLANAR of two faces, not by {relation} of {kind1} and {kind2}",
                        C.OFFSET_KINDS)

@@ -27,10 +27,15 @@ from rapt.model.amounts import Amount, AmountUse
 from rapt.model.broken import Unknowns
 from rapt.syntax import ast as A
 
-__all__ = ["AmountUses", "Resolved"]
+__all__ = ["AmountUses", "Resolved", "a_what"]
 
 # (the known value or None, the use of an unknown amount or None, False when reported)
 Resolved = tuple["float | None", "AmountUse | None", bool]
+
+
+def a_what(what: str) -> str:
+    """A kind of top-level name with its article, for messages: "a point", "an amount"."""
+    return ("an " if what[0] in "aeiou" else "a ") + what
 
 
 class AmountUses:
@@ -70,7 +75,7 @@ class AmountUses:
             if name not in self.unknown.names:
                 what = self.top_names.get(name)
                 if what is not None:
-                    self.diags.error(msg.NOT_AN_AMOUNT, a.amount.span, name=name, what=what[0])
+                    self.diags.error(msg.NOT_AN_AMOUNT, a.amount.span, name=name, what=a_what(what[0]))
                 else:
                     self.diags.error(msg.UNKNOWN_AMOUNT, a.amount.span, name=name,
                                      hint=self.suggest(name, self.amounts))

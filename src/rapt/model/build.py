@@ -23,7 +23,7 @@ from rapt.diagnostics import codes as msg
 from rapt.diagnostics.core import line_bits, packed_span
 from rapt.diagnostics.suggest import Suggester
 from rapt.model import frames
-from rapt.model.amount_uses import AmountUses
+from rapt.model.amount_uses import AmountUses, a_what
 from rapt.model.broken import DECLARING, Unknowns
 from rapt.model.copies import Copies
 from rapt.model.holding import Holding
@@ -138,7 +138,7 @@ class ModelBuilder:
         prev = self.top_names.get(name.text)
         if prev is not None:
             self.diags.report(Severity.ERROR, msg.DUPLICATE_NAME, name.span,
-                              notes=((msg.FIRST_DEFINED_AS.format(name=name.text, what=prev[0]), prev[1]),),
+                              notes=((msg.FIRST_DEFINED_AS.format(name=name.text, what=a_what(prev[0])), prev[1]),),
                               what=what, name=name.text, line=prev[1].line)
             return False
         self.top_names[name.text] = (what, name.span)
@@ -196,7 +196,7 @@ class ModelBuilder:
                 if v.text in self.unknown.names:
                     return None
                 if v.text in self.top_names:
-                    hint = msg.NOT_A_VECTOR.format(name=v.text, what=self.top_names[v.text][0])
+                    hint = msg.NOT_A_VECTOR.format(name=v.text, what=a_what(self.top_names[v.text][0]))
                 else:
                     hint = self.suggest(v.text, self.geometry)
                 self.diags.error(msg.UNKNOWN_NAME, v.span, what=what, name=v.text, hint=hint)
@@ -315,8 +315,9 @@ class ModelBuilder:
         if b is None:
             if name.text in self.unknown.names:
                 return None
-            if name.text in self.geometry:
-                hint = msg.NOT_A_BODY.format(name=name.text, what=self.geometry[name.text].kind.value.lower())
+            other = self.top_names.get(name.text)
+            if other is not None and other[0] != "body":   # a point, vector or amount
+                hint = msg.NOT_A_BODY.format(name=name.text, what=a_what(other[0]))
             else:
                 hint = self.suggest(name.text, self.bodies)
             self.diags.error(msg.UNKNOWN_BODY, name.span, name=name.text, hint=hint)
