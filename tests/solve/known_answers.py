@@ -68,6 +68,46 @@ def _all(situations: range | list[int], body: str, value: Any) -> dict[tuple[int
 
 KNOWN_ANSWERS: dict[str, dict[str, Any]] = {
     # ------------------------------------------------------------------ examples
+    "examples/shim_fixture.rapt": {
+        "exit": 0,
+        "dof": {**_all([0, 1], "FIXTURE", 0), **_all([0, 1], "LOWER", 0), **_all([0, 1], "UPPER", 0)},
+        "poses": {**_all([0, 1], "FIXTURE", I), **_all([0, 1], "LOWER", _t(0.0, 0.0, 1.5)),
+                  (0, "UPPER"): _t(10.0, 4.0, 12.5), (1, "UPPER"): _t(10.0, 4.0, 27.5)},
+        "conflict_lines": [],
+        "notes": "LOWER's underside 1.5 (SHIM) above the floor, against fence and stop: z = 1.5. "
+                 "UPPER's underside 3 (2*SHIM) above LOWER's top (z = 9.5): z = 12.5; its back "
+                 "in LOWER's back plane (y = 0, normal -y) moved -4 along -y: y = 4; its left "
+                 "end in LOWER's left plane moved -10 along -x: x = 10. Lifted 10*SHIM = 15 "
+                 "along its top's normal (+z).",
+    },
+    "examples/tube_rack.rapt": {
+        "exit": 0,
+        "dof": {(0, "RACK"): 0, **{(0, f"TUBE{k}"): 1 for k in range(1, 6)}},
+        "poses": {(0, "RACK"): I},
+        "origins": {(0, f"TUBE{k}"): [20.0 + 30.0 * (k - 1), 25.0, 40.0] for k in range(1, 6)},
+        "conflict_lines": [],
+        "notes": "Each copy's shank (axis down) FITS its bore (axis up, mouth at z = 40) and "
+                 "its collar (normal down, at the origin) rests on the top (z = 40): origin at "
+                 "the bore's mouth, spin about the bore's axis left.",
+    },
+    "examples/twin_pick.rapt": {
+        "exit": 0,
+        "dof": {**_all(range(6), "TABLE", 0), **_all(range(6), "BLANK1", 0), **_all(range(6), "BLANK2", 0),
+                **_all(range(6), "GRIPPER", 0)},
+        "poses": {**_all(range(6), "TABLE", I),
+                  **_all([0, 1], "BLANK1", I), (2, "BLANK1"): _t(0.0, 0.0, 30.0),
+                  **_all([3, 4, 5], "BLANK1", _t(200.0, 0.0, 0.0)),
+                  **_all([0, 1], "BLANK2", _t(0.0, 60.0, 0.0)), (2, "BLANK2"): _t(0.0, 60.0, 30.0),
+                  **_all([3, 4, 5], "BLANK2", _t(200.0, 60.0, 0.0)),
+                  **_all([0, 1], "GRIPPER", _t(30.0, 10.0, 5.0)), (2, "GRIPPER"): _t(30.0, 10.0, 35.0),
+                  **_all([3, 4], "GRIPPER", _t(230.0, 10.0, 5.0)), (5, "GRIPPER"): _t(230.0, 10.0, 55.0)},
+        "conflict_lines": [],
+        "notes": "The blanks sit on their pick pins (holes at (10,10) and (50,10) of the blank): "
+                 "identity and 60 on in y. C1 on BLANK1's grip (30,10,5) places the gripper. "
+                 "One GRASP holds both; the 30 mm lift along FLANGE's normal (+z) carries both; "
+                 "BLANK1 on the place pins (210,10), (250,10): x + 200, and BLANK2 with it. "
+                 "After the RELEASE the gripper alone goes up 50.",
+    },
     "examples/peg_in_hole.rapt": {
         "exit": 0,
         "dof": {(0, "TABLE"): 0, (0, "PEG"): 1, (1, "TABLE"): 0, (1, "PEG"): 1},

@@ -1,5 +1,6 @@
-"""Property tests: random valid programs, written in random styles, parse and
-check clean; printing a parsed program and parsing it again gives the same AST;
+"""Property tests: random valid programs (the version 2 statements among them: TOLER/,
+AMOUNT/, uses of amounts, OFFSET, GRASP and RELEASE of several parts, COPY/), written in
+random styles, parse and check clean; printing a parsed program and parsing it again gives the same AST;
 every name's and number's span points at its text in the original source.
 """
 from __future__ import annotations
@@ -21,7 +22,8 @@ from rapt.syntax.lexer import RESERVED
 SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 KEYWORDISH = ["SHAFT", "HOLE", "FACE", "EDGE", "VERTEX", "POINT", "VECTOR", "BODY", "AGAINST",
-              "FITS", "COPLANAR", "COAXIAL", "FIX", "MOVE", "TWIST", "GRASP", "RELEASE", "SITU"]
+              "FITS", "COPLANAR", "COAXIAL", "FIX", "MOVE", "TWIST", "GRASP", "RELEASE", "SITU", "TOLER",
+              "AMOUNT", "COPY", "OFFSET"]
 names = st.one_of(
     st.sampled_from(KEYWORDISH),
     st.from_regex(r"[A-Za-z][A-Za-z0-9_]{0,6}", fullmatch=True),
@@ -34,6 +36,7 @@ coords = st.one_of(
 triples = st.tuples(coords, coords, coords)
 directions = triples.filter(lambda v: math.hypot(*v) > 1e-3)
 radii = st.sampled_from([2.5, 5.0, 10.0])
+positive = st.floats(1e-6, 1e3, allow_nan=False, allow_infinity=False)
 
 
 def _num(v: float) -> str:
@@ -55,14 +58,34 @@ class Gen:
     bodies: int
     relations: int
     actions: int
+    amounts: int = 0
+    toler: bool = False
 
 
 @st.composite
 def programs(draw: st.DrawFn) -> Gen:
-    top = draw(st.lists(names, min_size=1, max_size=9, unique_by=str.upper))
+    top = draw(st.lists(names, min_size=1, max_size=11, unique_by=str.upper))
     n_geom = draw(st.integers(0, min(3, len(top) - 1)))
-    geom_names, body_names = top[:n_geom], top[n_geom:]
+    n_amount = draw(st.integers(0, min(2, len(top) - 1 - n_geom)))
+    geom_names, amount_names = top[:n_geom], top[n_geom:n_geom + n_amount]
+    body_names = top[n_geom + n_amount:]
     stmts: list[list[str]] = []
+    toler = draw(st.sampled_from(["none", "first", "after the bodies"]))
+    toler_stmt = ["TOLER", "/", _num(draw(positive))] + ([",", _num(draw(positive))] if draw(st.booleans()) else [])
+    if toler == "first":
+        stmts.append(toler_stmt)
+    for a in amount_names:
+        stmts.append([a, "=", "AMOUNT", "/"] + ([_num(draw(coords))] if draw(st.booleans()) else []))
+
+    def amount() -> list[str]:
+        """A plain number or a use of an amount, as tokens."""
+        if not amount_names or draw(st.booleans()):
+            return [_num(draw(coords))]
+        w = draw(st.sampled_from(amount_names))
+        c = draw(coords)
+        return draw(st.sampled_from([
+            [w], ["-", w], [_num(draw(coords)), "*", w], [_num(draw(coords)), "*", w, "+", _num(abs(c))],
+            [_num(draw(coords)), "*", w, "-", _num(abs(c))], [w, ("-" if c < 0 else "+") + _num(abs(c))]]))
     geom: dict[str, tuple[float, float, float]] = {}
     for g in geom_names:
         kind = draw(st.sampled_from(["POINT", "VECTOR"]))
@@ -79,7 +102,12 @@ def programs(draw: st.DrawFn) -> Gen:
         return _triple(v), v
 
     feats: list[tuple[str, str, FeatureKind, float | None]] = []   # (body, feature, kind, radius)
-    for b in body_names:
+    for i, b in enumerate(body_names):
+        if i and draw(st.integers(0, 3)) == 0:   # a copy of a body declared before it
+            source = draw(st.sampled_from(body_names[:i])).upper()
+            stmts.append([b, "=", "COPY", "/", source])
+            feats += [(b.upper(), f, kind, radius) for body, f, kind, radius in list(feats) if body == source]
+            continue
         stmts.append([b, "=", "BODY", "/"])
         for f in draw(st.lists(names, max_size=4, unique_by=str.upper)):
             kind = draw(st.sampled_from(list(FeatureKind)))
@@ -99,6 +127,8 @@ def programs(draw: st.DrawFn) -> Gen:
             feats.append((b.upper(), f, kind, radius))
         stmts.append(["TERBOD"])
 
+    if toler == "after the bodies":
+        stmts.append(toler_stmt)
     n_rel = n_act = 0
     situ_names = draw(st.lists(names, max_size=3, unique_by=str.upper))
     named_current = False
@@ -112,7 +142,11 @@ def programs(draw: st.DrawFn) -> Gen:
                      and (k is not RelationKind.FITS or a[3] == b[3])]
             if kinds:
                 k = draw(st.sampled_from(kinds))
-                stmts.append([k.value, "/", a[1], "OF", a[0], ",", b[1], "OF", b[0]])
+                offset: list[str] = []
+                if k in (RelationKind.AGAINST, RelationKind.COPLANAR) and a[2] is b[2] is FeatureKind.FACE \
+                        and draw(st.booleans()):
+                    offset = [",", "OFFSET", ","] + amount()
+                stmts.append([k.value, "/", a[1], "OF", a[0], ",", b[1], "OF", b[0]] + offset)
                 n_rel += 1
         elif choice == "fixbody":
             stmts.append(["FIX", "/", draw(st.sampled_from(body_names))])
@@ -125,27 +159,33 @@ def programs(draw: st.DrawFn) -> Gen:
             else:
                 f = draw(st.sampled_from(own))
                 head = ["MOVE", "/", body, ",", "PARLEL"] if choice == "parlel" else ["TWIST", "/", body]
-                tail = [",", _num(draw(coords))] if draw(st.booleans()) else []
+                tail = [",", *amount()] if draw(st.booleans()) else []
                 stmts.append(head + [",", f[1], "OF", body] + tail)
             n_act += 1
             named_current = False
         elif choice == "grasp" and len(body_names) >= 2:
             if held and draw(st.booleans()):
-                h, p = draw(st.sampled_from(sorted(held)))
-                held.discard((h, p))
-                stmts.append(["RELEASE", "/", h, ",", p])
+                h, _ = draw(st.sampled_from(sorted(held)))
+                mine = sorted(p for holder, p in held if holder == h)
+                let_go = draw(st.lists(st.sampled_from(mine), min_size=1, max_size=3, unique=True))
+                held.difference_update((h, p) for p in let_go)
+                stmts.append(["RELEASE", "/", h] + [t for p in let_go for t in (",", p)])
             else:
-                h, p = draw(st.permutations([b.upper() for b in body_names]))[:2]
-                if (h, p) in held or _carries(held, p, h):
+                h, *others = draw(st.permutations([b.upper() for b in body_names]))
+                parts: list[str] = []
+                for p in others[:draw(st.integers(1, 3))]:
+                    if (h, p) not in held and not _carries(held, p, h):
+                        held.add((h, p))
+                        parts.append(p)
+                if not parts:
                     continue
-                held.add((h, p))
-                stmts.append(["GRASP", "/", h, ",", p])
+                stmts.append(["GRASP", "/", h] + [t for p in parts for t in (",", p)])
             n_act += 1
             named_current = False
         elif choice == "situ" and situ_names and not named_current:
             stmts.append(["SITU", "/", situ_names.pop()])
             named_current = True
-    return Gen(stmts, len(body_names), n_rel, n_act)
+    return Gen(stmts, len(body_names), n_rel, n_act, len(amount_names), toler != "none")
 
 
 def _carries(held: set[tuple[str, str]], carrier: str, target: str) -> bool:
@@ -214,6 +254,7 @@ def test_random_valid_programs_parse_and_check_clean(case: tuple[Gen, str]) -> N
     assert len(model.relations) == gen.relations
     assert len(model.actions) == gen.actions
     assert len(model.situations) == gen.actions + 1
+    assert len(model.amounts) == gen.amounts and (model.tolerance is not None) == gen.toler
     assert [a.situation for a in model.actions] == list(range(gen.actions))
     for r in model.relations:
         assert "$" not in r.text and r.text == r.text.strip()
@@ -257,6 +298,13 @@ def test_spans_point_at_the_original_text(case: tuple[Gen, str]) -> None:
                 assert text.upper() == node.text
             else:
                 assert float(text) == node.value
-        if isinstance(node, (A.RelationStmt, A.ActionStmt, A.FeatureDecl, A.GeometryDef)):
+        if isinstance(node, A.Use):   # on one line, from its first token to its last
+            sp, name = node.span, node.amount.span
+            assert sp.line == sp.end_line == name.line and sp.column <= name.column and name.end_column <= sp.end_column
+            text = lines[sp.line - 1][sp.column - 1:sp.end_column - 1]
+            assert text[0] in "+-.0123456789" or text.upper().startswith(node.amount.text)
+            assert text[-1].isalnum() or text[-1] in "_."
+        if isinstance(node, (A.RelationStmt, A.ActionStmt, A.FeatureDecl, A.GeometryDef, A.TolerStmt,
+                             A.AmountDef, A.CopyDef)):
             head = lines[node.span.line - 1][node.span.column - 1:]
             assert head.upper().startswith(node.text.upper().split()[0])
