@@ -31,8 +31,8 @@ def model_summary(model: Model | None) -> object:
     if model is None:
         return None
     bodies = [
-        (b.name, b.span, b.copy_of, [(f.name, f.kind, f.body, f.radius, f.span, np.asarray(f.feature2body).tolist())
-                                     for f in b.features.values()])
+        (b.name, b.span, [(f.name, f.kind, f.body, f.radius, f.span, np.asarray(f.feature2body).tolist())
+                          for f in b.features.values()], b.copy_of)
         for b in model.bodies.values()
     ]
     return bodies, model.relations, model.actions, model.situations, model.tolerance, list(model.amounts.items())

@@ -1,4 +1,5 @@
-"""The model builder's amounts: their declarations and the uses that name them.
+"""The model builder's amounts: their declarations and the uses that name them, OFFSET's
+among them (only AGAINST and COPLANAR of two faces take one: `offset-kinds`).
 
 `AmountUses.declare` takes `NAME = AMOUNT/ [value]`; `AmountUses.resolve` gives what a
 place that takes an amount holds: a known number (a plain number, or `k*G + c` of a known
@@ -26,9 +27,12 @@ from rapt.diagnostics.suggest import Suggester
 from rapt.model.amounts import Amount, AmountUse
 from rapt.model.broken import Unknowns
 from rapt.syntax import ast as A
+from rapt.vocabulary import FeatureKind, RelationKind
 
 __all__ = ["AmountUses", "Resolved", "a_what"]
 
+# the relations that take `, OFFSET, d` (between two faces)
+_OFFSET_KINDS = frozenset({RelationKind.AGAINST, RelationKind.COPLANAR})
 # (the known value or None, the use of an unknown amount or None, False when reported)
 Resolved = tuple["float | None", "AmountUse | None", bool]
 
@@ -64,6 +68,14 @@ class AmountUses:
         if a is None or isinstance(a, A.Number):
             return True
         return a.amount.text in self.amounts
+
+    def offset(self, relation: RelationKind, a: A.Amount, k1: FeatureKind, k2: FeatureKind) -> Resolved:
+        """The OFFSET `a` of a relation between features of kinds k1 and k2: `resolve(a)`, or
+        `offset-kinds` unless it is AGAINST or COPLANAR of two faces."""
+        if relation not in _OFFSET_KINDS or k1 is not FeatureKind.FACE or k2 is not FeatureKind.FACE:
+            self.diags.error(msg.OFFSET_KINDS, a.span, relation=relation.value, kind1=k1.value, kind2=k2.value)
+            return None, None, False
+        return self.resolve(a)
 
     def resolve(self, a: A.Amount) -> Resolved:
         """What stands at a place that takes an amount (see the module's text)."""

@@ -30,7 +30,7 @@ from rapt.model.holding import Holding
 from rapt.relations import RELATIONS, RelationSpec
 from rapt.vocabulary import ActionKind, FeatureKind, RelationKind
 from rapt.model.model import Action, Body, Feature, FeatureRef, FeatureTable, Model, Relation, Situation
-from rapt.model.toler import toler_decl
+from rapt.model.toler import first_relation, toler_decl
 from rapt.syntax import ast as A
 from rapt.syntax.words import DIRECTION_NAME as _DIRECTION_NAME
 
@@ -41,8 +41,6 @@ _BLOCKS_KEPT = 1 << 12
 _MadeFeature = tuple[str, FeatureKind, np.ndarray, "float | None", int]
 _IDENTITY = np.eye(4)
 _IDENTITY.flags.writeable = False
-# the relations that take `, OFFSET, d` (between two faces)
-_OFFSET_KINDS = frozenset({RelationKind.AGAINST, RelationKind.COPLANAR})
 
 
 class ModelBuilder:
@@ -73,7 +71,7 @@ class ModelBuilder:
         self.amounts = AmountUses(diags, self.top_names, self.unknown, self.suggest)
         self.copies = Copies(self.bodies, self.unknown, self.body_ref)
         self.toler: Span | None = None        # the first TOLER/ statement (or one that did not parse)
-        self.first_relation: Span | None = None   # of the relations taken in their turn
+        self.first_relation: Span | None = None   # of those taken in their turn (TOLER/ comes before)
         self.model = Model(amounts=self.amounts.amounts)
         # (point, direction, refdir) -> the read-only frame, shared by features of equal
         # geometry (an assembly repeats its parts); cleared when it grows past _FRAMES_KEPT.
@@ -85,7 +83,13 @@ class ModelBuilder:
 
     # --- taking statements -------------------------------------------------------
     def take(self, s: A.Statement | A.RelationLine) -> None:
-        if isinstance(s, A.BodyDecl):
+        t = type(s)
+        if t is A.RelationLine or t is A.RelationStmt or t is A.ActionStmt:   # most statements: first
+            if self.waiting or not self.ready(s):
+                self.waiting.append(s)
+            else:
+                self.statement(s)
+        elif isinstance(s, A.BodyDecl):
             unique = self.declare(s.name, "body")
             if unique:
                 self.body_order.append(s.name.text)
@@ -106,11 +110,8 @@ class ModelBuilder:
                 self.body_order.append(s.name.text)
             self.copies.take(s, unique)
         elif isinstance(s, A.TolerStmt):
-            late = self.first_relation or next((w.span for w in self.waiting
-                                                 if isinstance(w, (A.RelationStmt, A.RelationLine))), None)
-            decl = toler_decl(s, self.toler, late, self.diags)
-            self.toler = self.toler or s.span
-            self.model.tolerance = self.model.tolerance or decl
+            decl = toler_decl(s, self.toler, self.first_relation or first_relation(self.waiting), self.diags)
+            self.toler, self.model.tolerance = self.toler or s.span, self.model.tolerance or decl
         elif type(s) is A.Broken and s.what is A.Broke.TOLER:
             self.toler = self.toler or s.span
         elif self.waiting or not self.ready(s):
@@ -181,10 +182,15 @@ class ModelBuilder:
             if s.body is not None:
                 return s.body.text in built
             return s.a is not None and s.b is not None and s.a.body.text in built and s.b.body.text in built \
-                and self.amounts.known(s.offset)
+                and (s.offset is None or self.amounts.known(s.offset))
         if isinstance(s, A.ActionStmt):
-            return s.body.text in built and (s.feature is None or s.feature.body.text in built) \
-                and all(p.text in built for p in s.parts) and self.amounts.known(s.amount)
+            if s.body.text not in built or (s.feature is not None and s.feature.body.text not in built):
+                return False
+            other, amount = s.other, s.amount
+            if other is not None and (other.text not in built or s.more_parts
+                                      and not all(p.text in built for p in s.more_parts)):
+                return False
+            return amount is None or type(amount) is A.Number or self.amounts.known(amount)
         return True
 
     def resolve(self, v: A.Vec, what: str) -> tuple[float, float, float] | None:
@@ -339,8 +345,7 @@ class ModelBuilder:
     def statement(self, s: A.Statement | A.RelationLine) -> None:
         """A relation, action or SITU, in source order, all its bodies known or never to be."""
         if isinstance(s, (A.RelationStmt, A.RelationLine)):
-            if self.first_relation is None:
-                self.first_relation = s.span
+            self.first_relation = self.first_relation or s.span
             r = self.relation(s, self.situation)
             if r is not None:
                 self.model.relations.append(r)
@@ -421,11 +426,7 @@ class ModelBuilder:
                 bad = True
         offset = use = None
         if s.offset is not None and not bad:
-            if s.kind not in _OFFSET_KINDS or fa.kind is not FeatureKind.FACE or fb.kind is not FeatureKind.FACE:
-                self.diags.error(msg.OFFSET_KINDS, s.offset.span, relation=s.kind.value, kind1=fa.kind.value,
-                                 kind2=fb.kind.value)
-                return None
-            offset, use, ok = self.amounts.resolve(s.offset)
+            offset, use, ok = self.amounts.offset(s.kind, s.offset, fa.kind, fb.kind)
             bad = not ok
         if bad:
             return None
@@ -448,11 +449,12 @@ class ModelBuilder:
             ref = FeatureRef(f.body, f.name, f)
         if body is None:
             return None
-        amount = use = None
-        if s.amount is not None:
-            amount, use, ok = self.amounts.resolve(s.amount)
-            if not ok:
-                return None
+        a = s.amount
+        if a is None or type(a) is A.Number:   # no amount, or a number: no amount to look up
+            return Action(s.kind, situation, body.name, ref, None if a is None else a.value, None, s.span, s.text)
+        amount, use, ok = self.amounts.resolve(a)
+        if not ok:
+            return None
         return Action(s.kind, situation, body.name, ref, amount, None, s.span, s.text, (), use)
 
 

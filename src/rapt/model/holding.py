@@ -41,8 +41,18 @@ class Holding:
         go) all the same, so the statements after it are checked against them."""
         if holder is None:
             return None
-        ok = True
-        several = len(s.parts) > 1
+        if not s.more_parts:   # one part, as every version 1 statement: the same checks, no list
+            assert s.other is not None
+            one = self.body_ref(s.other)
+            if one is None:
+                return None
+            if s.kind is ActionKind.GRASP:
+                ok = self.grasp(s, holder.name, one.name, s.other.span, s.span)
+            else:
+                ok = self.release(holder.name, one.name, s.span)
+            return Action(s.kind, situation, holder.name, None, None, one.name, s.span, s.text,
+                          (one.name,)) if ok else None
+        ok = True   # several parts: each checked in turn, its problems reported at it
         named: list[str] = []
         for node in s.parts:
             if node.text in named:
@@ -54,11 +64,10 @@ class Holding:
             if part is None:
                 ok = False
                 continue
-            at = node.span if several else s.span
             if s.kind is ActionKind.GRASP:
-                ok = self.grasp(s, holder.name, part.name, node.span, at) and ok
+                ok = self.grasp(s, holder.name, part.name, node.span, node.span) and ok
             else:
-                ok = self.release(holder.name, part.name, at) and ok
+                ok = self.release(holder.name, part.name, node.span) and ok
         if not ok:
             return None
         return Action(s.kind, situation, holder.name, None, None, named[0], s.span, s.text, tuple(named))

@@ -12,12 +12,19 @@ ToleranceDecl(length=0.001, angle=None, span=Span(1, 1, 1, 2))
 """
 from __future__ import annotations
 
+from typing import Iterable
+
 from rapt.diagnostics import Diagnostics, Severity, Span
 from rapt.diagnostics import codes as msg
 from rapt.model.model import ToleranceDecl
 from rapt.syntax import ast as A
 
-__all__ = ["toler_decl"]
+__all__ = ["first_relation", "toler_decl"]
+
+
+def first_relation(statements: Iterable[object]) -> Span | None:
+    """The span of the first relation among `statements` (the builder's waiting ones), if any."""
+    return next((s.span for s in statements if isinstance(s, (A.RelationStmt, A.RelationLine))), None)
 
 
 def toler_decl(s: A.TolerStmt, first: Span | None, late: Span | None, diags: Diagnostics) -> ToleranceDecl | None:

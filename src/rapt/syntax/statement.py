@@ -117,6 +117,11 @@ class StatementParser:
         The lexer keeps a sign with the digits after it, so the offset c comes either as a
         PLUS or MINUS and a number (`W - 3`) or as one signed number (`W -3`, `W+3`)."""
         start = self.peek()
+        if start.kind is Tok.NUMBER:   # the common case, a plain number (the END token follows)
+            after = self.toks[self.pos + 1].kind
+            if after is Tok.END or after is Tok.COMMA:
+                self.pos += 1
+                return A.Number(start.number, start.span)
         sign = 1.0
         if start.kind is Tok.MINUS:
             self.advance()
@@ -320,7 +325,7 @@ class StatementParser:
             while self.peek().kind is not Tok.END:
                 self.comma("the parts")
                 more.append(self.name("the part it holds"))
-            return A.ActionStmt(kind, holder, None, None, part, self.span, self.text, tuple(more))
+            return A.ActionStmt(kind, holder, None, None, part, self.span, self.text, tuple(more) if more else ())
         body = self.name("the body to move")
         if kind is ActionKind.MOVE:
             if self.peek().kind is Tok.END:
