@@ -28,7 +28,10 @@ SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[Heal
 FRAGMENTS = [",", "/", "=", "$", "$$", "\n", " ", "OF", "PARLEL", "REFDIR", "TERBOD", "FINI", "BODY/",
              "FACE/", "SHAFT/", "HOLE/", "VERTEX/", "EDGE/", "POINT/", "VECTOR/", "0", "-1", "1e999",
              "0,0,0", "X", "FITS /", "MOVE /", "GRASP /", "RELEASE /", "SITU /", "FIX /", ";", "\t", "\r\n",
-             "\x00", "é", "\u2028"]
+             "\x00", "é", "\u2028",
+             # version 2
+             "*", "+", "-", " - ", "2*W", ", OFFSET, ", "OFFSET", "AMOUNT/", "W = AMOUNT/", "COPY/", "C = COPY/ B",
+             "TOLER/", "TOLER/ 1e-3", "W"]
 
 
 def check_no_crash(source: str) -> None:

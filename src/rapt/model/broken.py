@@ -7,6 +7,12 @@ may be exactly that one), and the checks whose premise it makes unknown: the num
 of the situations after a statement whose word is unknown (it may have been an action),
 who holds what after a broken GRASP or RELEASE (or such an unknown statement). A broken
 MOVE, TWIST, GRASP or RELEASE still ends its situation (the builder counts it).
+
+Version 2: a broken `NAME = AMOUNT/ ...` or `NAME = COPY/ ...` declares its name as a
+broken POINT/ does (`A.Broke.NAME`), so a use of the amount or a reference to the copy is
+not reported; a COPY/ whose source is such a name (or fails) leaves the copy's name unknown
+too (rapt.model.copies). A broken TOLER/ (`A.Broke.TOLER`) counts as the program's TOLER
+statement: a later one is `duplicate-toler` (the builder keeps its span).
 """
 from __future__ import annotations
 
