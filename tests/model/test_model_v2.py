@@ -109,6 +109,12 @@ def test_what_a_broken_amount_copy_or_toler_leaves_unknown() -> None:
     assert codes(BODIES + "C = COPY/ PLATE\n" + uses) == [(14, "unknown-amount"), (15, "unknown-amount")]
     # ... and a copy of a body whose statement broke is no error of its own
     assert codes("W = AMOUNT/\nB = COPY/ ;\nC = COPY/ B\n" + BODIES + uses) == [(2, "bad-character")]
+    # a feature line of the source that did not parse is the copy's too
+    broken = BODIES.replace("  PIN  = SHAFT/ 0,0,0, 0,0,-1, 10", "  PIN  = SHAFT/ 0,0,0, 0,0,-1,")
+    assert codes(broken + "C = COPY/ PLATE\nFITS / PIN OF C, BORE OF TABLE\nFITS / PEN OF C, BORE OF TABLE\n") == [
+        (8, "syntax-error"), (15, "unknown-feature")]
+    assert codes("C = COPY/ PLATE\nFITS / PIN OF C, BORE OF TABLE\n" + broken.replace("PIN  =", "P;N  =")) == [
+        (10, "bad-character")]
     # a TOLER/ that did not parse is a TOLER statement all the same
     assert codes("TOLER/ 1,\n" + BODIES + "TOLER/ 1\n") == [(1, "syntax-error"), (14, "duplicate-toler")]
     assert codes("TOLER/ 1,\n" + BODIES + "FIX / TABLE\n") == [(1, "syntax-error")]

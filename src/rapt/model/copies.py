@@ -59,7 +59,12 @@ class Copies:
         if source is None:
             self.waiting.append((s, unique))
         elif unique:
-            self.bodies[s.name.text] = copy_body(source, s.name.text, s.name.span)
+            name = s.name.text
+            self.bodies[name] = copy_body(source, name, s.name.span)
+            u = self.unknown   # the source's features whose lines did not parse are the copy's too
+            if source.name in u.incomplete:
+                u.incomplete.add(name)
+            u.features.update([(name, f) for b, f in u.features if b == source.name] if u.features else ())
 
     def finish(self, diags: Diagnostics) -> None:
         """The copies still waiting, once every block is built: in passes, each making those
