@@ -23,10 +23,14 @@ from rapt.diagnostics import codes as msg
 from rapt.diagnostics.core import line_bits, packed_span
 from rapt.diagnostics.suggest import Suggester
 from rapt.model import frames, robots
+from rapt.model.amount_uses import AmountUses, a_what
 from rapt.model.broken import DECLARING, Unknowns
+from rapt.model.copies import Copies
+from rapt.model.holding import Holding
 from rapt.relations import RELATIONS, RelationSpec
 from rapt.vocabulary import ActionKind, FeatureKind, RelationKind
 from rapt.model.model import Action, Body, Feature, FeatureRef, FeatureTable, Model, Relation, Situation
+from rapt.model.toler import first_relation, toler_decl
 from rapt.syntax import ast as A
 from rapt.syntax.words import DIRECTION_NAME as _DIRECTION_NAME
 
@@ -61,10 +65,14 @@ class ModelBuilder:
         self.waiting: list[A.Statement | A.RelationLine] = []  # relations, actions, SITU waiting for a body
         self.situation = 0
         self.situ_names: dict[int, tuple[str, Span, Span]] = {}  # index -> (name, SITU span, name span)
-        self.held: dict[tuple[str, str], Span] = {}   # (holder, part) -> GRASP span
         self.unknown = Unknowns()             # what statements that did not parse leave unknown
         self.suggest = Suggester()            # "did you mean" hints, within a budget per run
-        self.model = Model()
+        self.holding = Holding(diags, self.unknown, self.body_ref)   # who holds what (GRASP, RELEASE)
+        self.amounts = AmountUses(diags, self.top_names, self.unknown, self.suggest)
+        self.copies = Copies(self.bodies, self.unknown, self.body_ref)
+        self.toler: Span | None = None        # the first TOLER/ statement (or one that did not parse)
+        self.first_relation: Span | None = None   # of those taken in their turn (TOLER/ comes before)
+        self.model = Model(amounts=self.amounts.amounts)
         self.tool_statements: list[A.ToolStmt] = []
         # (point, direction, refdir) -> the read-only frame, shared by features of equal
         # geometry (an assembly repeats its parts); cleared when it grows past _FRAMES_KEPT.
@@ -76,7 +84,13 @@ class ModelBuilder:
 
     # --- taking statements -------------------------------------------------------
     def take(self, s: A.Statement | A.RelationLine) -> None:
-        if isinstance(s, A.BodyDecl):
+        t = type(s)
+        if t is A.RelationLine or t is A.RelationStmt or t is A.ActionStmt:   # most statements: first
+            if self.waiting or not self.ready(s):
+                self.waiting.append(s)
+            else:
+                self.statement(s)
+        elif isinstance(s, A.BodyDecl):
             unique = self.declare(s.name, "body")
             if unique:
                 self.body_order.append(s.name.text)
@@ -93,6 +107,18 @@ class ModelBuilder:
             robots.take_robot(self, s)
         elif isinstance(s, A.ToolStmt):
             self.tool_statements.append(s)   # checked in finish: it may name later bodies
+        elif isinstance(s, A.AmountDef):
+            self.amounts.declare(s, self.declare(s.name, "amount"))
+        elif isinstance(s, A.CopyDef):
+            unique = self.declare(s.name, "body")
+            if unique:
+                self.body_order.append(s.name.text)
+            self.copies.take(s, unique)
+        elif isinstance(s, A.TolerStmt):
+            decl = toler_decl(s, self.toler, self.first_relation or first_relation(self.waiting), self.diags)
+            self.toler, self.model.tolerance = self.toler or s.span, self.model.tolerance or decl
+        elif type(s) is A.Broken and s.what is A.Broke.TOLER:
+            self.toler = self.toler or s.span
         elif self.waiting or not self.ready(s):
             self.waiting.append(s)
         else:
@@ -106,10 +132,15 @@ class ModelBuilder:
                 self.diags.error(msg.ZERO_VECTOR, _span(g.value), what=f"the vector {g.name.text}")
         for decl, unique in self.waiting_bodies:
             self.add_body(decl, unique)
+        self.copies.finish(self.diags)
+        for body in self.bodies.values():
+            if body.copy_of is not None and self.top_names.get(body.copy_of, ("",))[0] == "robot":
+                self.diags.error(msg.COPY_ROBOT, body.span, name=body.name, robot=body.copy_of)
         for s in self.waiting:
             self.statement(s)
         robots.finish_tools(self, self.tool_statements)
-        self.model.bodies = {name: self.bodies[name] for name in self.body_order}
+        bodies = self.bodies
+        self.model.bodies = {name: bodies[name] for name in self.body_order if name in bodies}
         self.name_situations()
         return self.model
 
@@ -117,7 +148,7 @@ class ModelBuilder:
         prev = self.top_names.get(name.text)
         if prev is not None:
             self.diags.report(Severity.ERROR, msg.DUPLICATE_NAME, name.span,
-                              notes=((msg.FIRST_DEFINED_AS.format(name=name.text, what=prev[0]), prev[1]),),
+                              notes=((msg.FIRST_DEFINED_AS.format(name=name.text, what=a_what(prev[0])), prev[1]),),
                               what=what, name=name.text, line=prev[1].line)
             return False
         self.top_names[name.text] = (what, name.span)
@@ -159,10 +190,16 @@ class ModelBuilder:
         if isinstance(s, A.RelationStmt):
             if s.body is not None:
                 return s.body.text in built
-            return s.a is not None and s.b is not None and s.a.body.text in built and s.b.body.text in built
+            return s.a is not None and s.b is not None and s.a.body.text in built and s.b.body.text in built \
+                and (s.offset is None or self.amounts.known(s.offset))
         if isinstance(s, A.ActionStmt):
-            return s.body.text in built and (s.feature is None or s.feature.body.text in built) \
-                and (s.other is None or s.other.text in built)
+            if s.body.text not in built or (s.feature is not None and s.feature.body.text not in built):
+                return False
+            other, amount = s.other, s.amount
+            if other is not None and (other.text not in built or s.more_parts
+                                      and not all(p.text in built for p in s.more_parts)):
+                return False
+            return amount is None or type(amount) is A.Number or self.amounts.known(amount)
         return True
 
     def resolve(self, v: A.Vec, what: str) -> tuple[float, float, float] | None:
@@ -174,7 +211,7 @@ class ModelBuilder:
                 if v.text in self.unknown.names:
                     return None
                 if v.text in self.top_names:
-                    hint = msg.NOT_A_VECTOR.format(name=v.text, what=self.top_names[v.text][0])
+                    hint = msg.NOT_A_VECTOR.format(name=v.text, what=a_what(self.top_names[v.text][0]))
                 else:
                     hint = self.suggest(v.text, self.geometry)
                 self.diags.error(msg.UNKNOWN_NAME, v.span, what=what, name=v.text, hint=hint)
@@ -293,8 +330,9 @@ class ModelBuilder:
         if b is None:
             if name.text in self.unknown.names:
                 return None
-            if name.text in self.geometry:
-                hint = msg.NOT_A_BODY.format(name=name.text, what=self.geometry[name.text].kind.value.lower())
+            other = self.top_names.get(name.text)
+            if other is not None and other[0] != "body":   # a point, vector or amount
+                hint = msg.NOT_A_BODY.format(name=name.text, what=a_what(other[0]))
             else:
                 hint = self.suggest(name.text, self.bodies)
             self.diags.error(msg.UNKNOWN_BODY, name.span, name=name.text, hint=hint)
@@ -316,11 +354,12 @@ class ModelBuilder:
     def statement(self, s: A.Statement | A.RelationLine) -> None:
         """A relation, action or SITU, in source order, all its bodies known or never to be."""
         if isinstance(s, (A.RelationStmt, A.RelationLine)):
+            self.first_relation = self.first_relation or s.span
             r = self.relation(s, self.situation)
             if r is not None:
                 self.model.relations.append(r)
         elif isinstance(s, A.ActionStmt):
-            a = self.action(s, self.situation, self.held)
+            a = self.action(s, self.situation)
             if a is not None:
                 self.model.actions.append(a)
             else:  # keep actions[i].situation == i for later stages
@@ -394,39 +433,19 @@ class ModelBuilder:
                                  r1=A.format_number(fa.radius), f2=f"{fb.name} OF {fb.body}",
                                  r2=A.format_number(fb.radius))
                 bad = True
+        offset = use = None
+        if s.offset is not None and not bad:
+            offset, use, ok = self.amounts.offset(s.kind, s.offset, fa.kind, fb.kind)
+            bad = not ok
         if bad:
             return None
         return Relation(s.kind, situation, FeatureRef(fa.body, fa.name, fa), FeatureRef(fb.body, fb.name, fb),
-                        None, s.span, s.text)
+                        None, s.span, s.text, offset, use)
 
-    def action(self, s: A.ActionStmt, situation: int, held: dict[tuple[str, str], Span]) -> Action | None:
+    def action(self, s: A.ActionStmt, situation: int) -> Action | None:
         body = self.body_ref(s.body)
         if s.kind in (ActionKind.GRASP, ActionKind.RELEASE):
-            assert s.other is not None
-            part = self.body_ref(s.other)
-            if body is None or part is None:
-                return None
-            pair = (body.name, part.name)
-            if s.kind is ActionKind.GRASP:
-                if body.name == part.name:
-                    self.diags.error(msg.GRASP_SELF, s.other.span, body=body.name)
-                    return None
-                if pair in held and self.unknown.grasps_known:
-                    self.diags.report(Severity.ERROR, msg.GRASP_TWICE, s.span,
-                                      notes=((msg.GRASPED_HERE.format(), held[pair]),),
-                                      holder=body.name, part=part.name, line=held[pair].line)
-                    return None
-                if self.unknown.grasps_known and _carries(held, part.name, body.name):
-                    self.diags.error(msg.GRASP_CYCLE, s.span, holder=body.name, part=part.name)
-                    return None
-                held[pair] = s.span
-            else:
-                if pair not in held:
-                    if self.unknown.grasps_known:
-                        self.diags.error(msg.RELEASE_NOT_HELD, s.span, holder=body.name, part=part.name)
-                    return None
-                del held[pair]
-            return Action(s.kind, situation, body.name, None, None, part.name, s.span, s.text)
+            return self.holding.action(s, situation, body)
         ref = None
         if s.feature is not None:
             f = self.feature_ref(s.feature)
@@ -439,8 +458,13 @@ class ModelBuilder:
             ref = FeatureRef(f.body, f.name, f)
         if body is None:
             return None
-        amount = s.amount.value if s.amount is not None else None
-        return Action(s.kind, situation, body.name, ref, amount, None, s.span, s.text)
+        a = s.amount
+        if a is None or type(a) is A.Number:   # no amount, or a number: no amount to look up
+            return Action(s.kind, situation, body.name, ref, None if a is None else a.value, None, s.span, s.text)
+        amount, use, ok = self.amounts.resolve(a)
+        if not ok:
+            return None
+        return Action(s.kind, situation, body.name, ref, amount, None, s.span, s.text, (), use)
 
 
 def _takes(spec: RelationSpec) -> str:
@@ -456,20 +480,6 @@ def _takes(spec: RelationSpec) -> str:
     if shape == "two":
         return msg.TAKES_TWO.format(relation=word, kinds=", ".join(kinds))
     return msg.TAKES_ANY.format(relation=word)
-
-
-def _carries(held: dict[tuple[str, str], Span], carrier: str, target: str) -> bool:
-    """True if `carrier` holds `target`, directly or through a chain of grasps."""
-    stack, seen = [carrier], {carrier}
-    while stack:
-        b = stack.pop()
-        for holder, part in held:
-            if holder == b and part not in seen:
-                if part == target:
-                    return True
-                seen.add(part)
-                stack.append(part)
-    return False
 
 
 def _shapes(decl: A.BodyDecl) -> tuple[A.LineShape, ...] | None:
