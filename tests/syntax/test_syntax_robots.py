@@ -136,7 +136,8 @@ def test_a_program_without_robots_has_empty_robot_fields() -> None:
     assert checked.model.robots == {} and checked.model.tools == []
 
 
-_text = st.text(alphabet=st.characters(blacklist_characters="'\n\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029",
+# strings of any text but their quote and line ends (a NUL makes the file binary: not-text)
+_text = st.text(alphabet=st.characters(blacklist_characters="\x00'\n\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029",
                                        blacklist_categories=("Cs",)), min_size=1, max_size=12)
 
 

@@ -14,6 +14,7 @@ A call site names the message and gives its fields, never writes text itself:
 """
 from __future__ import annotations
 
+import functools
 import string
 from dataclasses import dataclass
 from enum import Enum
@@ -101,6 +102,7 @@ class Code(Enum):
 RESERVED_CODES = frozenset({Code.ACTION_ON_WORLD, Code.NOT_CONVERGED, Code.MULTIPLE_SOLUTIONS})
 
 
+@functools.lru_cache(maxsize=None)
 def _fields(template: str) -> frozenset[str]:
     names = {f.split(".")[0].split("[")[0] for _, f, _, _ in string.Formatter().parse(template) if f is not None}
     if "" in names:
@@ -131,7 +133,13 @@ class Message:
     code: Code
 
     def format(self, **args: object) -> str:
-        return self.template.format(**args) if args else self.template
+        """The text; an argument the template does not name is a mistake at the call site
+        (a keyword meant for the reporter, such as ``notes``, passed to ``error``)."""
+        if not args:
+            return self.template
+        if not args.keys() <= _fields(self.template):
+            raise TypeError(f"{sorted(args.keys() - _fields(self.template))} not in {self.template!r}")
+        return self.template.format(**args)
 
     @property
     def fields(self) -> frozenset[str]:
@@ -321,6 +329,10 @@ CYCLE_CANNOT_CLOSE = Text("the cycle through {a} and {b} cannot close")
 LEAST_VIOLATION = Text("{size} {unit}")
 LEAST_VIOLATION_AT = Text("{size} {unit} at line {line}")
 INVOLVED = Text("involved: {statement}")
+# figures with their units (rapt.diagnostics.figures)
+LENGTH = Text("{value} mm")
+ANGLE = Text("{value} deg")
+HALF_TURN_HINT = Text(", a half turn: an axis or normal may be written the wrong way round")
 REDUNDANT = Message("{statement} is redundant: the other relations already imply it", C.REDUNDANT)
 NOT_SOLVED_WITHOUT_NUMERIC = Message("not solved: {count} statement(s) of the residue need the numeric back end, "
                                      "which --no-numeric turned off", C.UNRESOLVED)

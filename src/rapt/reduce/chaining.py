@@ -16,6 +16,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from rapt.algebra import Coset, compose_cosets, intersect
+from rapt.diagnostics import codes as msg
 from rapt.network.blocks import biconnected_blocks
 from rapt.network.graph import Link
 from rapt.network.provenance import Provenance, derived
@@ -102,8 +103,8 @@ def _close_cycles(st: State, todo: list[Link], max_cycle: int) -> bool:
             st.counts["chain-try"] += 1
             if not res.consistent:
                 report_conflict(
-                    st, f"the cycle through {st.net.name(closing.a)} and {st.net.name(closing.b)} cannot close",
-                    res.violation, closing.prov, *provs,
+                    st, msg.CYCLE_CANNOT_CLOSE.format(a=st.net.name(closing.a), b=st.net.name(closing.b)),
+                    res, closing.prov, *provs,
                 )
                 return progress
             assert res.coset is not None

@@ -11,7 +11,9 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Callable
 
-from rapt.diagnostics import Code, Diagnostics, Severity, Span
+from rapt.diagnostics import Diagnostics, Severity, Span
+from rapt.diagnostics import codes as msg
+from rapt.diagnostics.figures import violation_text
 from rapt.model import Model
 from rapt.network.provenance import Source
 from rapt.reduce.state import Conflict
@@ -24,11 +26,9 @@ def emit(conflict: Conflict, diags: Diagnostics, sources: list[Source] | None = 
                     key=lambda s: (s.line, s.column))
     lines = ", ".join(str(s.line) for s in stated)
     span = Span.at(stated[0].line, stated[0].column) if stated else None
-    notes = tuple((f"involved: {s.text}", Span.at(s.line, s.column)) for s in stated[1:])
-    diags.report(
-        Severity.ERROR, Code.INCONSISTENT, span, notes=notes,
-        message=f"{conflict.message}; violated by {conflict.violation:.3g} (statements on lines {lines})",
-    )
+    notes = tuple((msg.INVOLVED.format(statement=s.text), Span.at(s.line, s.column)) for s in stated[1:])
+    diags.report(Severity.ERROR, msg.INCONSISTENT, span, notes=notes, what=conflict.message,
+                 size=violation_text(conflict.linear, conflict.angular), lines=lines)
 
 
 def _as_statements(model: Model, sources: tuple[Source, ...]) -> tuple[set[int], list[Source]]:

@@ -14,9 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from rapt.algebra import Coset, intersect
+from rapt.algebra import Coset, Intersection, intersect
 from rapt.algebra import relations as rel
-from rapt.diagnostics import Code, Severity, Span
+from rapt.diagnostics import Span
+from rapt.diagnostics import codes as msg
 from rapt.network.graph import Cell, Link
 from rapt.network.provenance import Provenance, Source, derived
 from rapt.reduce.state import Conflict, State
@@ -28,13 +29,15 @@ def new_link(a: int, b: int, cell: Cell, left: np.ndarray | None = None, right: 
     return link
 
 
-def report_conflict(st: State, message: str, violation: float, *provs: Provenance) -> None:
-    """Record a conflict with the statements behind it; `conflicts.emit` reports it."""
+def report_conflict(st: State, message: str, res: Intersection, *provs: Provenance) -> None:
+    """Record a conflict (`res`, the intersection that is empty) with the statements behind
+    it; `conflicts.emit` reports it."""
     found: dict[tuple[int, int, str], Source] = {}
     for p in provs:
         for src in p.sources():
             found[(src.line, src.column, src.text)] = src
-    st.conflicts.append(Conflict(message, violation, tuple(found[k] for k in sorted(found))))
+    st.conflicts.append(Conflict(message, res.violation, tuple(found[k] for k in sorted(found)),
+                                 res.violation_linear, res.violation_angular))
 
 
 def _single_relation(prov: Provenance) -> Source | None:
@@ -50,7 +53,7 @@ def _warn_redundant(st: State, prov: Provenance) -> None:
     src = _single_relation(prov)
     if src is not None and src not in st.redundant:
         st.redundant.append(src)
-        st.diags.warning(Code.REDUNDANT, Span.at(src.line, src.column), statement=src.text)
+        st.diags.warning(msg.REDUNDANT, Span.at(src.line, src.column), statement=src.text)
 
 
 def insert(st: State, link: Link) -> None:
@@ -81,8 +84,8 @@ def solve_pair(st: State, old: Link, new: Link) -> None:
     res = st.intersect(old.coset, c_new)
     if not res.consistent:
         report_conflict(
-            st, f"{st.net.name(old.a)} and {st.net.name(old.b)} cannot be related as stated",
-            res.violation, old.prov, new.prov,
+            st, msg.CANNOT_BE_RELATED.format(a=st.net.name(old.a), b=st.net.name(old.b)),
+            res, old.prov, new.prov,
         )
         _detach(new)
         return
@@ -127,7 +130,7 @@ def _self_loop(st: State, link: Link) -> None:
     st.counts["solution"] += 1
     link.cell.links.remove(link)
     if not res.consistent:
-        report_conflict(st, f"{st.net.name(link.a)} cannot satisfy its own relation", res.violation, link.prov)
+        report_conflict(st, msg.CANNOT_SATISFY_ITSELF.format(node=st.net.name(link.a)), res, link.prov)
         return
     if link.cell.links:  # a grasp cell: this view of it must hold at the identity
         assert res.coset is not None
@@ -231,8 +234,8 @@ def meet_private(st: State, old: Link, c_new: Coset, new_prov: Provenance) -> No
     res = st.intersect(cell.coset if own else old.coset, c_new)
     if not res.consistent:
         report_conflict(
-            st, f"{st.net.name(old.a)} and {st.net.name(old.b)} cannot be related as stated",
-            res.violation, old.prov, new_prov,
+            st, msg.CANNOT_BE_RELATED.format(a=st.net.name(old.a), b=st.net.name(old.b)),
+            res, old.prov, new_prov,
         )
         return
     joint = res.coset

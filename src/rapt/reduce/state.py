@@ -26,9 +26,14 @@ class Absorbed:
 
 @dataclass(frozen=True, slots=True)
 class Conflict:
+    """What cannot hold (`message`, a registry Text formatted), how far from holding it is
+    (`violation`, the larger of `linear` in mm and `angular` in rad) and the statements."""
+
     message: str
     violation: float
     sources: tuple[Source, ...]
+    linear: float = 0.0
+    angular: float = 0.0
 
 
 @dataclass
