@@ -23,24 +23,44 @@ from rapt.relations.rigid import carried_jacobian, frames_jacobian
 from rapt.solve import residuals as R
 from rapt.solve.check import Key, Term
 
-__all__ = ["Linear", "Evaluator", "linearize"]
+__all__ = ["Batchable", "Linear", "Evaluator", "linearize"]
 
 Evaluator = Callable[[list[np.ndarray]], tuple[np.ndarray, list[np.ndarray]]]
 _EYE = np.eye(4)
 _NO_PARAMS = np.zeros((1, 0))
 
 
+class Batchable:
+    """How a term evaluates in a batch of its kind (`rapt.solve.numeric.batched`): the
+    batched jacobian of its variant, the two feature2body frames, its parameters (k,), and
+    which of the term's keys is the variant's a and b side (-1: the world's identity)."""
+
+    __slots__ = ("jacobian", "Fa", "Fb", "params", "a", "b")
+
+    def __init__(self, jacobian: Callable[..., tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]],
+                 Fa: np.ndarray, Fb: np.ndarray, params: np.ndarray, a: int, b: int) -> None:
+        self.jacobian = jacobian
+        self.Fa = Fa
+        self.Fb = Fb
+        self.params = params
+        self.a = a
+        self.b = b
+
+
 class Linear:
-    """One statement term, compiled: `evaluate(poses)` -> (residual, [m x 6 per key])."""
+    """One statement term, compiled: `evaluate(poses)` -> (residual, [m x 6 per key]);
+    `batch` says how to evaluate it with the others of its kind at once (None: alone)."""
 
-    __slots__ = ("term", "keys", "length_rows", "evaluate", "analytic")
+    __slots__ = ("term", "keys", "length_rows", "evaluate", "analytic", "batch")
 
-    def __init__(self, term: Term, length_rows: np.ndarray, evaluate: Evaluator, analytic: bool = True) -> None:
+    def __init__(self, term: Term, length_rows: np.ndarray, evaluate: Evaluator, analytic: bool = True,
+                 batch: Batchable | None = None) -> None:
         self.term = term
         self.keys = term.keys
         self.length_rows = length_rows
         self.evaluate = evaluate
         self.analytic = analytic
+        self.batch = batch
 
 
 def _relation(model: Model, term: Term) -> Linear:
@@ -53,13 +73,13 @@ def _relation(model: Model, term: Term) -> Linear:
         def fix_body(P: list[np.ndarray]) -> tuple[np.ndarray, list[np.ndarray]]:
             res, _, Jb, _ = jac(_EYE[None], P[0][None], params)
             return res[0], [Jb[0]]
-        return Linear(term, rows, fix_body)
+        return Linear(term, rows, fix_body, batch=Batchable(jac, _EYE, _EYE, params[0], -1, 0))
     a, b = (1, 0) if g.swapped else (0, 1)
 
     def relation(P: list[np.ndarray]) -> tuple[np.ndarray, list[np.ndarray]]:
         res, Ja, Jb, _ = jac((P[a] @ Fa)[None], (P[b] @ Fb)[None], params)
         return res[0], ([Jb[0], Ja[0]] if a else [Ja[0], Jb[0]])
-    return Linear(term, rows, relation)
+    return Linear(term, rows, relation, batch=Batchable(jac, Fa, Fb, params[0], a, b))
 
 
 def _action(model: Model, term: Term, act: Action) -> Linear:
@@ -79,7 +99,7 @@ def _identity(term: Term) -> Linear:
     def stays(P: list[np.ndarray]) -> tuple[np.ndarray, list[np.ndarray]]:
         res, J0, J1, _ = frames_jacobian(P[0][None], P[1][None], _NO_PARAMS)
         return res[0], [J0[0], J1[0]]
-    return Linear(term, np.array(FRAME_ROWS), stays)
+    return Linear(term, np.array(FRAME_ROWS), stays, batch=Batchable(frames_jacobian, _EYE, _EYE, _NO_PARAMS[0], 0, 1))
 
 
 def _carried(term: Term) -> Linear:

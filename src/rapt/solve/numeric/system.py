@@ -21,6 +21,7 @@ import scipy.sparse as sp
 from rapt.algebra.transforms import exp_fast
 from rapt.solve.check import Key
 from rapt.solve.jacobians import Linear
+from rapt.solve.numeric.batched import Batches
 from rapt.solve.numeric.tolerances import DENSE_MAX
 
 Matrix: TypeAlias = "np.ndarray | sp.csr_matrix"
@@ -43,41 +44,53 @@ class System:
         self.dense = self.ncols <= DENSE_MAX
         colscale = np.r_[np.full(3, L), np.ones(3)]
         self._colscale = colscale
-        rows: list[np.ndarray] = []
-        cols: list[np.ndarray] = []
-        scales: list[np.ndarray] = []
-        slots: list[list[int]] = []
         offsets: list[int] = []
-        shared = False          # does some statement have two instances on one root?
         r0 = 0
         for lin in self.lins:
-            m = lin.length_rows.size
             offsets.append(r0)
-            scales.append(np.where(lin.length_rows, 1.0 / L, 1.0))
-            mine: list[int] = []
-            for k in lin.keys:
-                c = self.inst[k][0] if k in self.inst else -1
-                if c >= 0:
-                    shared = shared or c in mine
-                    rows.append(np.repeat(np.arange(r0, r0 + m), 6))
-                    cols.append(np.tile(np.arange(6 * c, 6 * c + 6), m))
-                mine.append(c)
-            slots.append(mine)
-            r0 += m
+            r0 += lin.length_rows.size
         self.nrows = r0
-        self._slots = slots
         self._offsets = offsets
-        self._rows = np.concatenate(rows) if rows else np.zeros(0, dtype=int)
-        self._cols = np.concatenate(cols) if cols else np.zeros(0, dtype=int)
-        self.rowscale = np.concatenate(scales) if scales else np.zeros(0)
         self.length_rows = (np.concatenate([lin.length_rows for lin in self.lins]) if self.lins
                             else np.zeros(0, bool))
+        self.rowscale = np.where(self.length_rows, 1.0 / L, 1.0)
+        # every instance a statement reads, in one stacked array of poses: the moving ones
+        # first (rebuilt from the roots each evaluation), then the fixed ones, then the
+        # world's identity
+        keys = list(dict.fromkeys(k for lin in self.lins for k in lin.keys))
+        moving = [k for k in keys if k in self.inst]
+        still = [k for k in keys if k not in self.inst]
+        self._slot_of = {k: i for i, k in enumerate(moving + still)}
+        self._nmoving = len(moving)
+        eye = np.eye(4)
+        self._mov_cols = np.array([self.inst[k][0] for k in moving], dtype=np.intp)
+        self._mov_n2r = np.array([eye if self.inst[k][1] is None else self.inst[k][1] for k in moving]).reshape(-1, 4, 4)
+        base = np.empty((len(keys) + 1, 4, 4))
+        for i, k in enumerate(still):
+            base[len(moving) + i] = self.fixed[k]
+        base[len(keys)] = eye
+        self._base = base
+        slot_of = self._slot_of
+        inst = self.inst
+        self._batches = Batches(self.lins, offsets, self.nrows, lambda lin, j: slot_of[lin.keys[j]],
+                                lambda lin, j: inst[lin.keys[j]][0] if lin.keys[j] in inst else -1, len(keys))
+        rows, cols = self._batches.rows, self._batches.cols
+        self._rows, self._cols = rows, cols
         self._colscale_all = np.tile(colscale, nroots)
-        # the scale of every stored Jacobian entry, row part and column part
-        self._val_rowscale = self.rowscale[self._rows]
-        self._val_colscale = colscale[self._cols % 6]
-        # dense and no two blocks on one entry: the entries are written at once, not summed
-        self._flat = self._rows * self.ncols + self._cols if self.dense and not shared else None
+        self._val_scale = self.rowscale[rows] * colscale[cols % 6]
+        flat = rows * self.ncols + cols
+        # dense and no two blocks on one entry (two instances of one root in a statement):
+        # the entries are written at once, not summed
+        self._flat = flat if self.dense else None
+        self._summed = bool(self.dense and np.unique(flat).size != flat.size)
+
+    def stacked(self, roots: Sequence[np.ndarray]) -> np.ndarray:
+        """The pose of every instance the statements read (slots, 4, 4), from the roots."""
+        P = self._base.copy()
+        if self._nmoving:
+            R = np.array(roots).reshape(-1, 4, 4)
+            P[:self._nmoving] = R[self._mov_cols] @ self._mov_n2r
+        return P
 
     def poses(self, roots: Sequence[np.ndarray], with_fixed: bool = True) -> dict[Key, np.ndarray]:
         """instance2world of every instance (only the moving ones without `with_fixed`)."""
@@ -89,41 +102,21 @@ class System:
     def evaluate(self, roots: Sequence[np.ndarray]) -> tuple[np.ndarray, Matrix]:
         """The scaled residual (nrows,) and the scaled Jacobian (nrows, ncols) with respect
         to x = (v / L, w) per root: a dense array for small systems, CSR for large ones."""
-        poses = self.poses(roots)
-        res: list[np.ndarray] = []
-        vals: list[np.ndarray] = []
-        summed = self.dense and self._flat is None
-        Jd = np.zeros((self.nrows, self.ncols)) if summed else None
-        for lin, slots, r0 in zip(self.lins, self._slots, self._offsets):
-            r, blocks = lin.evaluate([poses[k] for k in lin.keys])
-            res.append(r)
-            for c, B in zip(slots, blocks):
-                if c >= 0:
-                    if Jd is not None:
-                        Jd[r0:r0 + r.size, 6 * c:6 * c + 6] += B
-                    else:
-                        vals.append(B.ravel())
-        r = np.concatenate(res) * self.rowscale if res else np.zeros(0)
-        if Jd is not None:
-            Jd *= self.rowscale[:, None]
-            Jd *= self._colscale_all[None, :]
-            return r, Jd
+        res, vals = self._batches.evaluate(self.stacked(roots))
+        r = res * self.rowscale
+        v = vals * self._val_scale
         if self._flat is not None:
-            # the entries as the summing path above makes them, to the bit: 0.0 + B turns a
-            # -0.0 into +0.0, and the sign of a zero steers LAPACK's Householder reflections
-            # (the null-space basis, the freedom's words)
-            v = ((0.0 + np.concatenate(vals)) * self._val_rowscale * self._val_colscale if vals
-                 else np.zeros(0))
-            flat = np.zeros(self.nrows * self.ncols)
-            flat[self._flat] = v
-            return r, flat.reshape(self.nrows, self.ncols)
-        if vals:
-            # scale rows (lengths / L) and columns (v in units of L)
-            v = np.concatenate(vals) * self._val_rowscale * self._val_colscale
-            J = sp.csr_matrix((v, (self._rows, self._cols)), shape=(self.nrows, self.ncols))
-        else:
-            J = sp.csr_matrix((self.nrows, self.ncols))
-        return r, J
+            if self._summed:
+                J = np.bincount(self._flat, weights=v, minlength=self.nrows * self.ncols)
+            else:
+                J = np.zeros(self.nrows * self.ncols)
+                J[self._flat] = v
+            return r, J.reshape(self.nrows, self.ncols)
+        return r, sp.csr_matrix((v, (self._rows, self._cols)), shape=(self.nrows, self.ncols))
+
+    def residual(self, roots: Sequence[np.ndarray]) -> np.ndarray:
+        """The scaled residual alone (nrows,)."""
+        return self._batches.residual(self.stacked(roots)) * self.rowscale
 
     def move(self, roots: Sequence[np.ndarray], dx: np.ndarray) -> list[np.ndarray]:
         """The roots after the step dx (shape (ncols,), scaled coordinates)."""
