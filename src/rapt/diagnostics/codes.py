@@ -74,6 +74,8 @@ class Code(Enum):
     ROBOT_NOT_PLACED = "robot-not-placed"
     # --- solving --------------------------------------------------------------------
     INCONSISTENT = "inconsistent"
+    NO_SOLUTION_FOUND = "no-solution-found"
+    SINGULAR = "singular"
     REDUNDANT = "redundant"
     UNRESOLVED = "unresolved"
     NOT_CONVERGED = "not-converged"
@@ -276,6 +278,13 @@ INCONSISTENT = Message("these relations cannot all hold: {what}; violated by {si
                        C.INCONSISTENT)
 INCONSISTENT_NUMERIC = Message("these relations cannot all hold: no position satisfies them all "
                                "(least violation {size}); statements on lines {lines}", C.INCONSISTENT)
+NO_SOLUTION_FOUND = Message("no position found that satisfies them all (least violation {size}); statements on "
+                            "lines {lines}; the relations may still be consistent: the numeric search failed, it "
+                            "proved nothing", C.NO_SOLUTION_FOUND)
+SINGULAR = Message("{bodies} {are} at a singular position (a toggle or dead centre): the relations hold, "
+                   "but to first order they allow motions that no finite motion follows", C.SINGULAR)
+REDUNDANT_AT_SOLUTION = Message("{statement} is redundant: at the solution its rows add no rank to the others",
+                                C.REDUNDANT)
 # the {what} of INCONSISTENT
 CANNOT_BE_RELATED = Text("{a} and {b} cannot be related as stated")
 CANNOT_SATISFY_ITSELF = Text("{node} cannot satisfy its own relation")
@@ -293,6 +302,8 @@ UNRESOLVED_NOT_A_COSET = Message("{statement} is not a coset relation; left to t
 # --- the command line --------------------------------------------------------------------------
 NO_SUCH_BRANCH = Message("--branch {branch}: there is 1 branch (0..0)", C.BAD_BRANCH)
 NO_SUCH_BRANCHES = Message("--branch {branch}: there are {count} branches (0..{last})", C.BAD_BRANCH)
+NO_SUCH_NUMBERED_BRANCH = Message("--branch {branch}: there are {count} branches, of which the nearest {numbered} "
+                                  "are numbered (0..{last})", C.BAD_BRANCH)
 MAX_CYCLE_TOO_SMALL = Message("--max-cycle must be {least} or more ({least}: no cycle is chained), got {value}",
                               C.BAD_OPTION)
 EXPLAIN_UNKNOWN = Message("--explain {name}: the program has no body {name}{hint}", C.BAD_OPTION)

@@ -32,7 +32,8 @@ from rapt.solve.options import SolveOptions
 LARGE_GROUP = 10          # above this many roots, the first fit is short (`seed_fit_large`)
 WIDE_GROUP = 30           # above this many roots, at most WIDE_GROUP_STARTS further starts
 WIDE_GROUP_STARTS = 3
-MAX_COMBINATIONS = 4096   # combinations of branches enumerated before the nearest are kept
+MAX_COMBINATIONS = 4096
+BUILD_UPS = 3             # build-ups tried (each on fresh random starts) before a group is given up   # combinations of branches enumerated before the nearest are kept
 
 
 @dataclass
@@ -60,8 +61,10 @@ def solve_group(group: Group, options: SolveOptions, rng: np.random.Generator) -
     starts = options.starts
     first_cap = caps.seed_fit if len(group.roots) <= LARGE_GROUP else caps.seed_fit_large
     fit = levenberg_marquardt(sysm, list(group.seeds), max_iter=first_cap)
-    if not fit.ok:
-        # far from the seed: build it up body by body
+    for _ in range(BUILD_UPS):
+        if fit.ok:
+            break
+        # far from the seed: build it up body by body (again, on other random starts)
         f = levenberg_marquardt(sysm, build_up(group, rng, starts, caps), max_iter=caps.build_up)
         if f.error < fit.error:
             fit = f

@@ -1,102 +1,115 @@
 """The incremental build-up: a start for a group whose seed is far from any solution.
 
-The roots are placed one at a time, outward from the settled bodies: each new root
-against the statements that tie it to what is placed (a multistart on its own six
-coordinates), and, when a loop closes that the new root alone cannot satisfy, the placed
-roots near it too, the neighbourhood widening until the statements among the placed
-ones hold. The poses reached are a start for the whole group, not yet a solution.
+The roots are placed one at a time, outward from the settled bodies: each new root first
+against the statements that tie it to what is placed (a fit of its own six coordinates,
+then its other starts). When a loop closes that the new root alone cannot satisfy, every
+placed root is fitted together from where it is (warm: the statements among them held a
+moment ago, so only the new loop is off), from the new root's best few poses; failing
+that, each placed root of the loop in turn is turned to its other starts (a half turn
+about its axes first: the wrong side of a contact is the usual local minimum) before the
+joint fit. The poses reached are a start for the whole group, not yet a solution.
 """
 from __future__ import annotations
-
-from collections.abc import Callable
 
 import numpy as np
 
 from rapt.solve.numeric.grouping import Group
-from rapt.solve.numeric.levenberg import levenberg_marquardt
-from rapt.solve.numeric.starts import multistart, other_starts
+from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
+from rapt.solve.numeric.starts import other_starts
+from rapt.solve.numeric.system import System
 from rapt.solve.options import IterationCaps
+
+CANDIDATES = 4     # the new root's best poses tried in the joint fit
+TURNS = 6          # other starts per placed root when the joint fit fails
 
 
 def build_up(group: Group, rng: np.random.Generator, starts: int, caps: IterationCaps) -> list[np.ndarray]:
     """root2world of every root of `group`, placed one by one (see the module)."""
     sysm = group.system
     n = len(group.roots)
-    roots_of: list[list[int]] = []
+    roots_of: list[frozenset[int]] = []
     touches: dict[int, list[int]] = {i: [] for i in range(n)}
     anchored: set[int] = set()
     for j, lin in enumerate(sysm.lins):
-        cs = sorted({sysm.inst[k][0] for k in lin.keys if k in sysm.inst})
+        cs = frozenset(sysm.inst[k][0] for k in lin.keys if k in sysm.inst)
         roots_of.append(cs)
         for c in cs:
             touches[c].append(j)
         if len(cs) < len(set(lin.keys)) or lin.term.relation is not None and len(lin.keys) == 1:
             anchored.update(cs)           # tied to a settled body, or to the world
     placed: set[int] = set()
-    order: list[int] = []
     current = list(group.seeds)
+    neighbours = {c: {d for j in touches[c] for d in roots_of[j] if d != c} for c in range(n)}
 
-    def neighbours(c: int) -> set[int]:
-        return {d for j in touches[c] for d in roots_of[j] if d != c}
+    def statements_within(ids: set[int]) -> list[int]:
+        return sorted({j for c in ids for j in touches[c] if roots_of[j] <= ids})
 
-    while len(order) < n:
-        frontier = [c for c in range(n) if c not in placed and (c in anchored or neighbours(c) & placed)]
+    while len(placed) < n:
+        frontier = [c for c in range(n) if c not in placed and (c in anchored or neighbours[c] & placed)]
         if not frontier:
             frontier = [max((c for c in range(n) if c not in placed), key=lambda c: len(touches[c]))]
         # the most constrained first: most statements into what is placed
-        c = max(frontier, key=lambda c: (sum(1 for j in touches[c] if set(roots_of[j]) <= placed | {c}), -c))
+        c = max(frontier, key=lambda c: (sum(1 for j in touches[c] if roots_of[j] <= placed | {c}), -c))
         placed.add(c)
-        order.append(c)
-        lins = [sysm.lins[j] for j in touches[c] if set(roots_of[j]) <= placed]
-        if not lins:
+        mine = [sysm.lins[j] for j in touches[c] if roots_of[j] <= placed]
+        if not mine:
             continue
-        one = sysm.restricted([c], lins, current)
-        best = multistart(one, [current[c]], starts, rng, max_iter=caps.body)
-        current[c] = best.roots[0]
-        # a loop closes that the new root alone cannot: move the placed roots near it too,
-        # widening the neighbourhood until the statements among the placed ones hold
-        depth = 1
-        while not best.ok and len(placed) > 1:
-            ids = _near(c, placed, neighbours, depth)
-            order_ids = sorted(ids)
-            lins = [sysm.lins[j] for j in range(len(sysm.lins))
-                    if set(roots_of[j]) <= placed and set(roots_of[j]) & ids]
-            joint = sysm.restricted(order_ids, lins, current)
-            seeds_j = [current[i] for i in order_ids]
-            best = levenberg_marquardt(joint, seeds_j, max_iter=caps.neighbourhood)
-            if not best.ok:
-                # the new root turned about (the others where they are), then everything shaken
-                at = order_ids.index(c)
-                for st in other_starts([current[c]], sysm.L, starts, rng):
-                    trial = list(seeds_j)
-                    trial[at] = st[0]
-                    f = levenberg_marquardt(joint, trial, max_iter=caps.body)
-                    if f.error < best.error:
-                        best = f
-                    if best.ok:
-                        break
-            if not best.ok:
-                f = multistart(joint, seeds_j, starts, rng, max_iter=caps.body)
-                if f.error < best.error:
-                    best = f
-            if best.ok or len(ids) == len(placed):
-                for i, P in zip(order_ids, best.roots):
-                    current[i] = P
-                break
-            depth *= 2
+        one = sysm.restricted([c], mine, current)
+        cands = [levenberg_marquardt(one, [current[c]], max_iter=caps.body)]
+        if not cands[0].ok:
+            for st in other_starts([current[c]], sysm.L, starts, rng):
+                cands.append(levenberg_marquardt(one, st, max_iter=caps.body))
+                if cands[-1].ok:
+                    break
+        cands.sort(key=lambda f: f.error)
+        current[c] = cands[0].roots[0]
+        if cands[0].ok or len(placed) == 1:
+            continue
+        _close_loop(sysm, current, placed, c, cands, statements_within(placed), rng, caps)
     return current
 
 
-def _near(c: int, within: set[int], neighbours: Callable[[int], set[int]], depth: int) -> set[int]:
-    """Roots of `within` at most `depth` statements away from c."""
-    seen = {c}
-    frontier = [c]
-    for _ in range(depth):
-        nxt = []
-        for x in frontier:
-            for y in neighbours(x):
-                if y in within and y not in seen:
-                    seen.add(y)
-                    nxt.append(y)
-        frontier = nxt
-    return seen
+def _close_loop(sysm: System, current: list[np.ndarray], placed: set[int], c: int,
+                cands: list[Fit], statements: list[int], rng: np.random.Generator, caps: IterationCaps) -> None:
+    """Fit every placed root together after root c closed a loop (see the module);
+    `current` is updated in place with the best poses found."""
+    ids = sorted(placed)
+    at = ids.index(c)
+    joint = sysm.restricted(ids, [sysm.lins[j] for j in statements], current)
+    base = [current[i] for i in ids]
+    best: Fit | None = None
+    for f in cands[:CANDIDATES]:
+        trial = list(base)
+        trial[at] = f.roots[0]
+        fj = levenberg_marquardt(joint, trial, max_iter=caps.neighbourhood)
+        if best is None or fj.error < best.error:
+            best = fj
+        if best.ok:
+            break
+    assert best is not None
+    if not best.ok:
+        # the roots of the violated statements first, then the others
+        for i in range(len(ids)):
+            for st in other_starts([best.roots[i]], sysm.L, TURNS, rng):
+                trial = list(best.roots)
+                trial[i] = st[0]
+                fj = levenberg_marquardt(joint, trial, max_iter=caps.neighbourhood)
+                if fj.error < best.error:
+                    best = fj
+                if best.ok:
+                    break
+            if best.ok:
+                break
+    for i, P in zip(ids, best.roots):
+        current[i] = P
+
+
+def _violated_roots(joint: System, fit: Fit, ids: list[int]) -> set[int]:
+    """The roots (of `ids`) that the statements violated at `fit` move."""
+    out: set[int] = set()
+    r = np.abs(fit.residual)
+    for lin, r0 in zip(joint.lins, joint.offsets):
+        m = lin.length_rows.size
+        if m and float(np.max(r[r0:r0 + m])) > 1e-8:
+            out.update(ids[joint.inst[k][0]] for k in lin.keys if k in joint.inst)
+    return out

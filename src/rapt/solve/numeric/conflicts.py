@@ -1,12 +1,17 @@
-"""Conflicts: a minimal set of statements that the numeric search cannot satisfy together.
+"""Failures: the statements the numeric search could not satisfy together, said honestly.
 
 Every body instance the failing statements reach (through statements) becomes an
 unknown, and deletion filtering over the statements, by source line, in chunks, far
-lines first, keeps the lines without which the rest can be satisfied. The error names
-those lines and the largest violation at their least-squares compromise.
+lines first, keeps the lines without which the rest can be satisfied (at most
+`FILTER_LINES` lines are filtered; a larger set is named as the lines violated at the
+compromise). The error names those lines and the largest violation at their
+least-squares compromise, with its unit.
 
 "Cannot satisfy" means that no fit from the warm start or the seeds reached zero: a
-failed search, not a proof.
+failed search, not a proof. So the error is `no-solution-found` ("the relations may
+still be consistent"), and `inconsistent` only when the caller holds a proof
+(`proven`: a complete enumeration that found no real solution, or statements among
+settled bodies that the symbolic rules placed).
 """
 from __future__ import annotations
 
@@ -14,7 +19,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from rapt.diagnostics import Code, Diagnostics, Severity, Span
+from rapt.diagnostics import Diagnostics, Severity, Span
+from rapt.diagnostics import codes as msg
 from rapt.model import Model
 from rapt.solve.check import Key, Term
 from rapt.solve.jacobians import Linear, linearize
@@ -23,11 +29,15 @@ from rapt.solve.numeric.system import Follow, System
 from rapt.solve.result import Solution
 
 
+FILTER_LINES = 60     # the most lines deletion filtering works through
+
+
 def report_conflict(model: Model, terms: list[Term], bad: list[Term], poses: dict[Key, np.ndarray],
-                    solution: Solution, diags: Diagnostics, L: float, max_iter: int) -> None:
-    """Report an `inconsistent` error naming a minimal set of lines among the statements
-    connected to `bad` (see the module); `poses` is the warm start, `solution` gives the
-    seeds, each fit runs at most `max_iter` iterations."""
+                    solution: Solution, diags: Diagnostics, L: float, max_iter: int, proven: bool = False,
+                    ) -> None:
+    """Report a `no-solution-found` error (`inconsistent` when `proven`) naming a minimal
+    set of lines among the statements connected to `bad` (see the module); `poses` is the
+    warm start, `solution` gives the seeds, each fit runs at most `max_iter` iterations."""
     dist = _reach(terms, bad)
     keys = sorted(dist, key=lambda k: (k[1], k[0]))
     col = {k: i for i, k in enumerate(keys)}
@@ -56,7 +66,12 @@ def report_conflict(model: Model, terms: list[Term], bad: list[Term], poses: dic
         return f
 
     needed: list[int] = []
-    work = list(order)
+    work = list(order) if len(order) <= FILTER_LINES else []
+    if not work:
+        # too many to filter: the lines violated at the compromise of them all
+        whole = fit_of(order)
+        needed = sorted({lin.term.line for lin, r0 in zip(lins_of(order), _offsets(lins_of(order)))
+                         if lin.length_rows.size and _off(whole, lin, r0, L)})
     size = max(1, len(work) // 2)
     while work:
         chunk, rest = work[:size], work[size:]
@@ -74,10 +89,23 @@ def report_conflict(model: Model, terms: list[Term], bad: list[Term], poses: dic
     system = System(lins, inst, {}, len(keys), L)
     first_terms = {line: involved[by_line[line][0]] for line in lines}
     spans = [(first_terms[line].text, Span.at(line, first_terms[line].column)) for line in lines]
-    notes = tuple((f"involved: {text}", span) for text, span in spans[1:])
-    diags.report(Severity.ERROR, Code.INCONSISTENT, spans[0][1] if spans else None, notes=notes,
-                 message=f"no position satisfies them all (least violation {_violation(final, system, lins)}); "
-                         f"statements on lines {', '.join(str(x) for x in lines)}")
+    notes = tuple((msg.INVOLVED.format(statement=text), span) for text, span in spans[1:])
+    what = msg.INCONSISTENT_NUMERIC if proven else msg.NO_SOLUTION_FOUND
+    diags.report(Severity.ERROR, what, spans[0][1] if spans else None, notes=notes,
+                 size=_violation(final, system, lins), lines=", ".join(str(x) for x in lines))
+
+
+def _offsets(lins: list[Linear]) -> list[int]:
+    out, r0 = [], 0
+    for lin in lins:
+        out.append(r0)
+        r0 += lin.length_rows.size
+    return out
+
+
+def _off(fit: Fit, lin: Linear, r0: int, L: float) -> bool:
+    """Whether the statement `lin` (rows from r0) is violated at `fit` (scaled units)."""
+    return float(np.max(np.abs(fit.residual[r0:r0 + lin.length_rows.size]))) > 1e-9
 
 
 def _reach(terms: list[Term], bad: list[Term]) -> dict[Key, int]:
@@ -118,4 +146,7 @@ def _violation(final: Fit, system: System, lins: list[Linear]) -> str:
             where = lin.term
             break
         row += m
-    return f"{abs(raw[j]):.3g} {unit}" + (f" at line {where.line}" if where is not None else "")
+    size = f"{abs(raw[j]):.3g}"
+    if where is None:
+        return msg.LEAST_VIOLATION.format(size=size, unit=unit)
+    return msg.LEAST_VIOLATION_AT.format(size=size, unit=unit, line=where.line)

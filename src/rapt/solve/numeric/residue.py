@@ -54,7 +54,10 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
     if failed or bad:
         for g, _ in failed:
             bad.extend(lin.term for lin in g.system.lins)
-        report_conflict(model, terms, bad, current, solution, diags, L, options.iterations.conflict)
+        # a failed search proves nothing; statements among settled bodies alone were placed
+        # by the symbolic rules, whose positions are the only ones
+        report_conflict(model, terms, bad, current, solution, diags, L, options.iterations.conflict,
+                        proven=not failed)
         return solution
 
     for g, res in zip(groups, results):

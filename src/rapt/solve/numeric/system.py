@@ -51,6 +51,7 @@ class System:
             r0 += lin.length_rows.size
         self.nrows = r0
         self._offsets = offsets
+        self.offsets = tuple(offsets)    # the first residual row of each statement
         self.length_rows = (np.concatenate([lin.length_rows for lin in self.lins]) if self.lins
                             else np.zeros(0, bool))
         self.rowscale = np.where(self.length_rows, 1.0 / L, 1.0)
