@@ -56,6 +56,12 @@ def robot_lines(sol: "Solution", index: int) -> list[str]:
     return lines
 
 
+def _searched(sol: "Solution") -> bool:
+    """Whether a numeric search placed some body (its count of solutions is then a lower
+    bound unless a complete method found them)."""
+    return any(p.method is Method.NUMERIC for s in sol.situations for p in s.bodies.values())
+
+
 def to_text(solved: "Solved", *, explain: str | None = None) -> str:
     sol = solved.solution
     if sol is None or solved.diagnostics.has_errors:
@@ -82,8 +88,10 @@ def to_text(solved: "Solved", *, explain: str | None = None) -> str:
             how = "" if a.given else "  (solved)"
             lines.append(f"  line {a.line:<4} {a.text:<{width}}  {_num(a.amount)} {a.unit}{how}")
         lines.append("")
-    if sol.branches > 1:
-        lines.append(f"{sol.branches} discrete solutions; showing branch {sol.branch} (pick another with --branch K)")
+    if sol.branches > 1 or not sol.branches_complete and sol.complete and _searched(sol):
+        count = f"{sol.branches}" if sol.branches_complete else f"at least {sol.branches}"
+        lines.append(f"{count} discrete solution{'s' if sol.branches != 1 or not sol.branches_complete else ''}; "
+                     f"showing branch {sol.branch} (pick another with --branch K)")
     if sol.residue:
         lines.append("not solved (residue):")
         lines.extend(f"  {r}" for r in sol.residue)

@@ -12,6 +12,7 @@ from rapt.network.graph import WORLD, Network
 from rapt.reduce import Reduction
 from rapt.solve.batch_check import batched_violations
 from rapt.solve.check import Violation
+from rapt.network.blocks import biconnected_blocks
 from rapt.solve.blocks import residue_nodes
 from rapt.solve.freedom import Freedom, compute_freedoms, describe_twists
 from rapt.solve.placement import Placed, instance_pose, place_nodes
@@ -45,6 +46,9 @@ class Residue:
     non_coset: list[int]            # indices of relations that are no coset
 
 
+SEARCHED_CYCLE = 4      # cycles left with at most this many bodies go to the numeric branch search
+
+
 def _residue(net: Network, red: Reduction, placed: Placed, free: dict[int, Freedom],
              bad: list[Violation]) -> set[int]:
     adj: dict[int, set[int]] = {n: set(net.adj[n]) for n in placed.pose}
@@ -67,6 +71,12 @@ def _residue(net: Network, red: Reduction, placed: Placed, free: dict[int, Freed
             adj[a].add(b)
             adj[b].add(a)
         mark(((net.nodes[nc.a].body, net.nodes[nc.a].situation), (net.nodes[nc.b].body, net.nodes[nc.b].situation)))
+    # a small cycle the reduction left (a triangle of revolute joints): its closure is no
+    # single coset and may have other solutions than the one placed; the numeric back end
+    # enumerates them (larger cycles keep their symbolic placement, not proved unique)
+    for block in biconnected_blocks(adj):
+        if len(block) >= 3 and len(block - {WORLD}) <= SEARCHED_CYCLE:
+            single |= block
     single.discard(WORLD)
     nodes = residue_nodes(adj, pairs, single, placed.parent)
     nodes.discard(WORLD)
@@ -81,7 +91,7 @@ def solve_symbolic(
     free = compute_freedoms(net, placed, tol, scale)
     poses = {key: instance_pose(placed, red, n) for key, n in net.node_of.items()}
     bad = batched_violations(model, poses, scale)
-    numeric_nodes = _residue(net, red, placed, free, bad) if bad or net.non_coset else set()
+    numeric_nodes = _residue(net, red, placed, free, bad) if bad or net.non_coset or _cycles_left(net) else set()
     residue = Residue(numeric_nodes, bad, [nc.relation for nc in net.non_coset])
 
     situations = []

@@ -22,6 +22,7 @@ import numpy as np
 from rapt.algebra import transforms as tf
 from rapt.solve.check import Key
 from rapt.solve.numeric.buildup import build_up
+from rapt.solve.numeric.enumerate import Enumeration
 from rapt.solve.numeric.grouping import Group
 from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
 from rapt.solve.numeric.nullspace import isolated
@@ -48,10 +49,20 @@ class Branch:
 
 @dataclass(frozen=True, eq=False)
 class GroupResult:
-    """The branches found (the seed's first), and the best fit (for a conflict report)."""
+    """The branches found (the seed's first), the best fit (for a conflict report), and
+    whether `branches` are all the group's solutions by a complete method."""
 
     branches: list[Branch]
     best: Fit
+    complete: bool = False
+
+
+def from_enumeration(group: Group, found: Enumeration) -> GroupResult:
+    """The branches of a complete enumeration (none: no real solution, a proof)."""
+    sysm = group.system
+    branches = [Branch(f, sysm.poses(f.roots, False)) for f in found.fits]
+    best = found.fits[0] if found.fits else levenberg_marquardt(sysm, list(group.seeds), max_iter=1)
+    return GroupResult(branches, best, found.complete)
 
 
 def solve_group(group: Group, options: SolveOptions, rng: np.random.Generator) -> GroupResult:

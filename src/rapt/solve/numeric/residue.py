@@ -1,19 +1,27 @@
 """The entry point: what the symbolic stage left, solved and written back into the Solution."""
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
 
 from rapt.algebra import transforms as tf
-from rapt.diagnostics import Code, Diagnostics
+from rapt.diagnostics import Diagnostics
+from rapt.diagnostics import codes as msg
 from rapt.model import Model
 from rapt.network.graph import Network
 from rapt.reduce import Reduction
 from rapt.solve.blas import single_threaded
 from rapt.solve.check import Key, Term, statement_terms
 from rapt.solve.freedom import describe_twists
-from rapt.solve.numeric.branches import GroupResult, combinations, order_branches, solve_group
+from rapt.algebra import Coset
+from rapt.network.graph import WORLD
+from rapt.solve.numeric.branches import (Branch, GroupResult, _distance, combinations, from_enumeration,
+                                         order_branches, solve_group)
+from rapt.solve.numeric.enumerate import Enumeration, enumerate_group
+from rapt.solve.numeric.grouping import Group
+from rapt.solve.numeric.tolerances import SAME_BRANCH
 from rapt.solve.numeric.conflicts import report_conflict
 from rapt.solve.numeric.grouping import build_groups
 from rapt.solve.numeric.nullspace import null_basis, root_freedom
@@ -21,6 +29,9 @@ from rapt.solve.numeric.tolerances import FIXED_TOL
 from rapt.solve.options import SolveOptions
 from rapt.solve.result import Method, Placement, SituationResult, Solution
 from rapt.solve.solver import Residue, model_scale
+
+
+ENUMERATED_ROOTS = 4      # groups of at most this many roots are enumerated completely when they can be
 
 
 def solve_residue(model: Model, net: Network, red: Reduction, solution: Solution, residue: Residue,
@@ -39,13 +50,24 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
     grouping = build_groups(model, net, red, solution, residue.nodes, terms, L)
     groups = grouping.groups
     rng = np.random.default_rng(options.seed)
-    results: list[GroupResult] = [solve_group(g, options, rng) for g in groups]
+    results: list[GroupResult] = []
+    proofs: list[bool] = []
+    for g in groups:
+        found = _enumerate(g, net, solution, rng) if len(g.roots) <= ENUMERATED_ROOTS else None
+        if found is not None and found.complete:
+            results.append(from_enumeration(g, found))
+        else:
+            results.append(solve_group(g, options, rng))
+            if found is not None:
+                _merge(results[-1], g, found)
+        proofs.append(bool(found is not None and found.complete and not found.fits))
 
     current = {k: solution.pose(*k) for k in net.node_of}
     for res in results:
         if res.branches:
             current.update(res.branches[0].poses)
     failed = [(g, res.best) for g, res in zip(groups, results) if not res.branches]
+    proven = all(p for p, res in zip(proofs, results) if not res.branches)
     for g, best in failed:
         current.update(g.system.poses(best.roots, False))
 
@@ -57,21 +79,28 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
         # a failed search proves nothing; statements among settled bodies alone were placed
         # by the symbolic rules, whose positions are the only ones
         report_conflict(model, terms, bad, current, solution, diags, L, options.iterations.conflict,
-                        proven=not failed)
+                        proven=proven)
         return solution
 
     for g, res in zip(groups, results):
         order_branches(res.branches, g.keys, current, L)
     multi = [i for i, res in enumerate(results) if len(res.branches) > 1]
     combos = combinations([results[i].branches for i in multi], options.max_branches)
-    nb = max(1, len(combos))
+    # the true count is the product; only the nearest `max_branches` are numbered
+    count = math.prod(len(results[i].branches) for i in multi)
+    numbered = max(1, len(combos))
+    complete = all(res.complete for res in results)
     pick = 0
     if options.branch is not None:
         k = options.branch
-        if not 0 <= k < nb:
-            diags.error(Code.BAD_BRANCH, None,
-                        message=f"--branch {k}: there {'is' if nb == 1 else 'are'} {nb} "
-                                f"branch{'' if nb == 1 else 'es'} (0..{nb - 1})")
+        if not 0 <= k < numbered:
+            if count == 1:
+                diags.error(msg.NO_SUCH_BRANCH, None, branch=k)
+            elif numbered < count:
+                diags.error(msg.NO_SUCH_NUMBERED_BRANCH, None, branch=k, count=count, numbered=numbered,
+                            last=numbered - 1)
+            else:
+                diags.error(msg.NO_SUCH_BRANCHES, None, branch=k, count=count, last=count - 1)
             return solution
         pick = k
     choice = {i: 0 for i in range(len(groups))}
@@ -93,7 +122,30 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
             per_root = [np.zeros((0, 6))] * len(g.roots)
         for key, (c, _) in g.system.inst.items():
             freedom[key] = per_root[c]
-    return _rebuild(solution, poses, freedom, settled, nb, pick, L)
+    return _rebuild(solution, poses, freedom, settled, count, pick, L, complete)
+
+
+def _enumerate(group: Group, net: Network, solution: Solution, rng: np.random.Generator) -> Enumeration | None:
+    """The complete enumeration of a small group, from its links in the reduced network."""
+    inside = set(group.roots)
+    neighbours: dict[int, list[tuple[int, Coset]]] = {}
+    node_pose: dict[int, np.ndarray] = {}
+    for r in group.roots:
+        for m in net.adj[r]:
+            link = net.links[(r, m) if r < m else (m, r)]
+            neighbours.setdefault(r, []).append((m, link.coset_from(m)))
+            if m not in inside:
+                node_pose[m] = np.eye(4) if m == WORLD else solution.pose(net.nodes[m].body, net.nodes[m].situation)
+    return enumerate_group(group, neighbours, node_pose, rng)
+
+
+def _merge(result: GroupResult, group: Group, found: Enumeration) -> None:
+    """Add the solutions an incomplete enumeration found that the search did not."""
+    L = group.system.L
+    for f in found.fits:
+        poses = group.system.poses(f.roots, False)
+        if all(_distance(poses, b.poses, group.keys, L) > SAME_BRANCH for b in result.branches):
+            result.branches.append(Branch(f, poses))
 
 
 def _term_size(t: Term, poses: dict[Key, np.ndarray], L: float) -> float:
@@ -102,7 +154,7 @@ def _term_size(t: Term, poses: dict[Key, np.ndarray], L: float) -> float:
 
 
 def _rebuild(solution: Solution, poses: dict[Key, np.ndarray], freedom: dict[Key, np.ndarray],
-             settled: set[Key], nbranches: int, branch: int, L: float) -> Solution:
+             settled: set[Key], nbranches: int, branch: int, L: float, complete: bool) -> Solution:
     """The Solution with the numeric poses and freedom written in. A promoted body whose
     symbolic pose stands keeps its placement (and method), with the freedom updated."""
     situations = []
@@ -126,4 +178,4 @@ def _rebuild(solution: Solution, poses: dict[Key, np.ndarray], freedom: dict[Key
             else:
                 bodies[name] = p
         situations.append(SituationResult(s.index, s.name, bodies))
-    return Solution(situations, [], solution.explanations, nbranches, branch)
+    return Solution(situations, [], solution.explanations, nbranches, branch, complete)

@@ -1,0 +1,209 @@
+"""Every discrete solution of a small group, by a complete method.
+
+The group's closure (`polynomial.formulate`) is made square by randomization (random
+complex combinations of its rows, one per unknown less the unit constraints: every
+isolated solution of the rows is an isolated solution of the combinations, and the
+extra ones are dropped by checking the rows), and every root of that square system is
+found by the total-degree homotopy (`homotopy.track`). The real roots, polished by the
+group's own Levenberg-Marquardt on SE(3), are the solutions; the enumeration is complete
+when no path failed. A root where the group's first-order freedom is not zero but that
+the homotopy still ends at is an isolated singular solution (a toggle): its DOF is 0.
+
+`enumerate_group(group, neighbours, node_pose, rng)` -> `Enumeration` or None (no
+polynomial form, or more paths than `MAX_PATHS`).
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from rapt.algebra import Coset
+from rapt.solve.numeric.grouping import Group
+from rapt.solve.numeric.homotopy import track
+from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
+from rapt.solve.numeric.polynomial import Formulation, Placing, formulate
+
+__all__ = ["Enumeration", "enumerate_group", "MAX_PATHS"]
+
+MAX_PATHS = 1024
+REAL_TOL = 1e-6        # an endpoint with imaginary parts below this (relative) is real
+
+
+@dataclass(frozen=True)
+class Enumeration:
+    """The real solutions found (fits on the group's system, distinct), whether every path
+    was tracked to its end (complete), and the paths tracked."""
+
+    fits: list[Fit]
+    complete: bool
+    paths: int
+
+
+def _member_coefficients(form: Formulation) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]]:
+    """Each placing's member as A0 + sum_j A1_j y_j + sum_jk Q_jk y_j y_k in its own
+    parameters y (degree two at most): (A0 (4, 4), A1 (k, 4, 4), Q (k, k, 4, 4), slice)."""
+    out = []
+    for i, pl in enumerate(form.placings):
+        stop = form.placings[i + 1].start if i + 1 < len(form.placings) else form.nvars
+        k = stop - pl.start
+        n = form.nvars
+
+        def at(y: np.ndarray, pl: Placing = pl, stop: int = stop) -> np.ndarray:
+            x = np.zeros((1, n), dtype=complex)
+            x[0, pl.start:stop] = y
+            return form._member(pl, x)[0]
+
+        A0 = at(np.zeros(k))
+        E = np.eye(k)
+        plus = [at(E[j]) for j in range(k)]
+        minus = [at(-E[j]) for j in range(k)]
+        A1 = np.array([(plus[j] - minus[j]) / 2.0 for j in range(k)]).reshape(k, 4, 4)
+        Q = np.zeros((k, k, 4, 4), dtype=complex)
+        for j in range(k):
+            Q[j, j] = (plus[j] + minus[j]) / 2.0 - A0
+        for j in range(k):
+            for m in range(j + 1, k):
+                both = at(E[j] + E[m]) - A0 - A1[j] - A1[m] - Q[j, j] - Q[m, m]
+                Q[j, m] = Q[m, j] = both / 2.0
+        out.append((A0, A1, Q, slice(pl.start, stop)))
+    return out
+
+
+def _poses_and_derivatives(form: Formulation, x: np.ndarray,
+                           coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]]
+                           ) -> tuple[np.ndarray, np.ndarray]:
+    """Poses (p, nroots, 4, 4) and their derivatives (p, nroots, 4, 4, n) at x (p, n)."""
+    p, n = x.shape
+    nr = len(form.placings)
+    P = np.zeros((p, nr, 4, 4), dtype=complex)
+    D = np.zeros((p, nr, 4, 4, n), dtype=complex)
+    for pl, (A0, A1, Q, sl) in zip(form.placings, coef):
+        y = x[:, sl]
+        Qy = np.einsum("jkab,pk->pjab", Q, y)
+        M = A0 + np.einsum("jab,pj->pab", A1, y) + np.einsum("pjab,pj->pab", Qy, y)
+        dM = np.zeros((p, 4, 4, n), dtype=complex)
+        dM[..., sl] = np.moveaxis(A1[None] + 2.0 * Qy, 1, -1)
+        if pl.parent >= 0:
+            Pp, Dp = P[:, pl.parent], D[:, pl.parent]
+            P[:, pl.col] = Pp @ M
+            D[:, pl.col] = np.einsum("pikn,pkj->pijn", Dp, M) + np.einsum("pik,pkjn->pijn", Pp, dM)
+        elif pl.parent_pose is not None:
+            P[:, pl.col] = pl.parent_pose @ M
+            D[:, pl.col] = np.einsum("ik,pkjn->pijn", pl.parent_pose, dM)
+        else:
+            P[:, pl.col] = M
+            D[:, pl.col] = dM
+    return P, D
+
+
+def rows(form: Formulation, x: np.ndarray, coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]]
+         ) -> tuple[np.ndarray, np.ndarray]:
+    """Every statement row (p, m) and its derivative (p, m, n) at x (p, n)."""
+    P, D = _poses_and_derivatives(form, x, coef)
+    out: list[np.ndarray] = []
+    jac: list[np.ndarray] = []
+    for f in form.forms:
+        Xs = [(P[:, c] @ T)[:, :3, :].reshape(x.shape[0], 12) for c, T in zip(f.cols, f.n2r)]
+        dXs = [np.einsum("pikn,kj->pijn", D[:, c], T)[:, :3, :, :].reshape(x.shape[0], 12, -1)
+               for c, T in zip(f.cols, f.n2r)]
+        X = np.concatenate(Xs, axis=1)
+        dX = np.concatenate(dXs, axis=1)
+        HX = np.einsum("mij,pj->pmi", f.H, X)
+        out.append(f.c[None, :] + X @ f.g.T + np.einsum("pi,pmi->pm", X, HX))
+        jac.append(np.einsum("pmi,pin->pmn", f.g[None, :, :] + 2.0 * HX, dX))
+    return np.concatenate(out, axis=1), np.concatenate(jac, axis=1)
+
+
+def _degree(form: Formulation) -> int:
+    """A bound on every row's degree in the unknowns."""
+    d = 0
+    for f in form.forms:
+        degs = [form.degrees[c] for c in f.cols]
+        d = max(d, 2 * max(degs) if degs else 0, sum(degs))
+    return max(d, 1)
+
+
+def enumerate_group(group: Group, neighbours: dict[int, list[tuple[int, Coset]]],
+                    node_pose: dict[int, np.ndarray], rng: np.random.Generator) -> Enumeration | None:
+    """Every real isolated solution of `group` (see the module), or None when this method
+    does not apply."""
+    form = formulate(group, neighbours, node_pose)
+    if form is None or not form.forms:
+        return None
+    n = form.nvars
+    k = len(form.units)
+    need = n - k
+    if need <= 0:
+        return None
+    # rows that vanish on the unit variety (the tree's own links) add nothing: drop them
+    probe = _unit_points(form, rng, 2)
+    coef = _member_coefficients(form)
+    r0, _ = rows(form, probe, coef)
+    live = np.flatnonzero(np.max(np.abs(r0), axis=0) > 1e-9)
+    if live.size < need:
+        return None                         # freedom left: no isolated solutions to count
+    D = _degree(form)
+    paths = D ** need * 2 ** k
+    if paths > MAX_PATHS:
+        return None
+    Lam = rng.normal(size=(need, live.size)) + 1j * rng.normal(size=(need, live.size))
+    units = form.units
+
+    def F(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r, J = rows(form, x, coef)
+        r, J = r[:, live], J[:, live]
+        f = np.empty((x.shape[0], n), dtype=complex)
+        Jf = np.zeros((x.shape[0], n, n), dtype=complex)
+        f[:, :need] = r @ Lam.T
+        Jf[:, :need] = np.einsum("em,pmn->pen", Lam, J)
+        for i, u in enumerate(units):
+            f[:, need + i] = np.sum(x[:, u] ** 2, axis=1) - 1.0
+            Jf[:, need + i, u] = 2.0 * x[:, u]
+        return f, Jf
+
+    ends = track(F, [D] * need + [2] * k, rng)
+    fits: list[Fit] = []
+    sysm = group.system
+    for x in ends.points:
+        if np.max(np.abs(x.imag)) > REAL_TOL * (1.0 + np.max(np.abs(x.real))):
+            continue
+        P, _ = _poses_and_derivatives(form, x.real[None, :].astype(complex), coef)
+        roots = [_orthonormal(P[0, c].real) for c in range(len(group.roots))]
+        f = levenberg_marquardt(sysm, roots, max_iter=30)
+        if f.ok and all(_far(f, g, sysm.L) for g in fits):
+            fits.append(f)
+    return Enumeration(fits, ends.failed == 0, ends.paths)
+
+
+def _orthonormal(P: np.ndarray) -> np.ndarray:
+    """The nearest rigid motion to P (its rotation part made orthonormal)."""
+    u, _, vt = np.linalg.svd(P[:3, :3])
+    R = u @ vt
+    if np.linalg.det(R) < 0:
+        u[:, -1] *= -1
+        R = u @ vt
+    out = np.eye(4)
+    out[:3, :3] = R
+    out[:3, 3] = P[:3, 3]
+    return out
+
+
+def _far(a: Fit, b: Fit, L: float, tol: float = 1e-6) -> bool:
+    for Pa, Pb in zip(a.roots, b.roots):
+        if np.max(np.abs(Pa[:3, 3] - Pb[:3, 3])) / L > tol or np.max(np.abs(Pa[:3, :3] - Pb[:3, :3])) > tol:
+            return True
+    return False
+
+
+def _unit_points(form: Formulation, rng: np.random.Generator, count: int) -> np.ndarray:
+    """Random real points of the unit variety (count, n), as complex."""
+    x = rng.normal(size=(count, form.nvars))
+    for u in form.units:
+        x[:, u] /= np.linalg.norm(x[:, u], axis=1, keepdims=True)
+    return x.astype(complex)
+
+
+def roots_sequence(fits: Sequence[Fit]) -> list[list[np.ndarray]]:
+    return [f.roots for f in fits]
