@@ -61,7 +61,7 @@ def test_branches_complete_only_where_proved(tmp_path: Path) -> None:
     # a tree of cosets from the world: one solution, by the rules
     code, out, _ = run("solve", str(ROOT / "examples" / "peg_in_hole.rapt"), "--format", "json")
     assert json.loads(out)["branches_complete"] is True
-    # a multistart search: not a proof
+    # a small group enumerated completely (the homotopy tracked every path): a proof
     code, out, _ = run("solve", str(ROOT / "examples" / "pin_against_wall.rapt"), "--format", "json")
     doc = json.loads(out)
-    assert doc["branches"] == 2 and doc["branches_complete"] is False
+    assert doc["branches"] == 2 and doc["branches_complete"] is True

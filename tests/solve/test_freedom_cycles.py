@@ -35,7 +35,10 @@ def test_four_bar_keeps_one_freedom_and_the_tail_adds_its_hinges():
     assert not solved.diagnostics.has_errors, [d.message for d in solved.diagnostics]
     sol = solved.solution
     assert sol is not None and sol.complete
-    assert {p.method.value for p in sol.situations[0].bodies.values()} == {"symbolic"}
+    # the cycle (at most four bodies) goes to the numeric branch search, which enumerates
+    # its assemblies; the ground stays placed by the rules
+    methods = {b: p.method.value for b, p in sol.situations[0].bodies.items()}
+    assert methods["G"] == "symbolic" and set(methods.values()) <= {"symbolic", "numeric"}
     poses = {(b, 0): p.pose for b, p in sol.situations[0].bodies.items()}
     oracle.assert_all_hold(solved.model, poses, tol=1e-9)
     want = oracle.dof_by_jacobian(solved.model, poses)

@@ -45,6 +45,7 @@ class Branch:
     fit: Fit
     poses: dict[Key, np.ndarray]
     distance: float = 0.0
+    singular: bool = False     # an isolated solution with first-order motion (a toggle): dof 0
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,7 +61,7 @@ class GroupResult:
 def from_enumeration(group: Group, found: Enumeration) -> GroupResult:
     """The branches of a complete enumeration (none: no real solution, a proof)."""
     sysm = group.system
-    branches = [Branch(f, sysm.poses(f.roots, False)) for f in found.fits]
+    branches = [Branch(f, sysm.poses(f.roots, False), singular=sing) for f, sing in zip(found.fits, found.singular)]
     best = found.fits[0] if found.fits else levenberg_marquardt(sysm, list(group.seeds), max_iter=1)
     return GroupResult(branches, best, found.complete)
 

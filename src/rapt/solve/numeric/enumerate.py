@@ -23,12 +23,15 @@ from rapt.algebra import Coset
 from rapt.solve.numeric.grouping import Group
 from rapt.solve.numeric.homotopy import track
 from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
+from rapt.solve.numeric.nullspace import isolated
 from rapt.solve.numeric.polynomial import Formulation, Placing, formulate
 
 __all__ = ["Enumeration", "enumerate_group", "MAX_PATHS"]
 
 MAX_PATHS = 1024
-REAL_TOL = 1e-6        # an endpoint with imaginary parts below this (relative) is real
+SINGULAR_REAL_TOL = 1e-3   # an endpoint with imaginary parts below this (relative) may be real
+SAME_ROOT = 1e-4           # two polished roots closer than this (mm / L, rad) are one (a
+#                            double root is polished only to about the square root of rounding)
 
 
 @dataclass(frozen=True)
@@ -39,6 +42,8 @@ class Enumeration:
     fits: list[Fit]
     complete: bool
     paths: int
+    singular: list[bool]       # per fit: a singular root (several paths end there, or the
+    #                            Jacobian loses rank): isolated, yet with first-order motion
 
 
 def _member_coefficients(form: Formulation) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]]:
@@ -165,16 +170,33 @@ def enumerate_group(group: Group, neighbours: dict[int, list[tuple[int, Coset]]]
 
     ends = track(F, [D] * need + [2] * k, rng)
     fits: list[Fit] = []
+    hits: list[int] = []
     sysm = group.system
     for x in ends.points:
-        if np.max(np.abs(x.imag)) > REAL_TOL * (1.0 + np.max(np.abs(x.real))):
+        # a singular root is found only to the square root of the precision: looser
+        if np.max(np.abs(x.imag)) > SINGULAR_REAL_TOL * (1.0 + np.max(np.abs(x.real))):
             continue
         P, _ = _poses_and_derivatives(form, x.real[None, :].astype(complex), coef)
         roots = [_orthonormal(P[0, c].real) for c in range(len(group.roots))]
-        f = levenberg_marquardt(sysm, roots, max_iter=30)
-        if f.ok and all(_far(f, g, sysm.L) for g in fits):
+        f = levenberg_marquardt(sysm, roots, max_iter=60)
+        if not f.ok:
+            continue
+        same = [i for i, g in enumerate(fits) if not _far(f, g, sysm.L, SAME_ROOT)]
+        if same:
+            # the paths meeting at a double root come from either side of it: their mean
+            # is nearer than either (each is off by about the square root of the tolerance)
+            i = same[0]
+            w = hits[i]
+            mean = [_orthonormal((w * a + b) / (w + 1)) for a, b in zip(fits[i].roots, f.roots)]
+            g = levenberg_marquardt(sysm, mean, max_iter=60)
+            if g.ok:
+                fits[i] = g
+            hits[i] += 1
+        else:
             fits.append(f)
-    return Enumeration(fits, ends.failed == 0, ends.paths)
+            hits.append(1)
+    singular = [h > 1 or not isolated(f.J, len(group.roots), sysm.L) for f, h in zip(fits, hits)]
+    return Enumeration(fits, ends.failed == 0, ends.paths, singular)
 
 
 def _orthonormal(P: np.ndarray) -> np.ndarray:

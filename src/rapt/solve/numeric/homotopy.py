@@ -42,6 +42,7 @@ class Endpoints:
     paths: int
     failed: int
     diverged: int
+    singular: int = 0      # paths that ended at a singular root (kept among the points)
 
 
 def start_roots(degrees: list[int]) -> np.ndarray:
@@ -115,5 +116,9 @@ def track(F: Poly, degrees: list[int], rng: np.random.Generator) -> Endpoints:
         failed |= tiny & active & ~finished & ~diverged
         active &= ~(finished | tiny | diverged)
     failed |= active
-    points = X[done & ~diverged]
-    return Endpoints(points, p, int(np.sum(failed & ~diverged)), int(np.sum(diverged)))
+    # a path whose steps shrank to nothing just before t = 1 at a finite point ends at a
+    # singular root (several paths meet there): its end is kept, to be polished and checked
+    near = failed & ~diverged & (t > 1.0 - 1e-4) & (np.max(np.abs(X), axis=1) < LATE_LARGE)
+    points = X[(done | near) & ~diverged]
+    return Endpoints(points, p, int(np.sum(failed & ~diverged & ~near)), int(np.sum(diverged)),
+                     int(np.sum(near)))

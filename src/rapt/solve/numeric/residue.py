@@ -115,7 +115,10 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
         settled |= g.settled
         br = results[i].branches[choice[i]]
         poses.update(br.poses)
-        if g.system.ncols:
+        if br.singular:
+            bodies = sorted({k[0] for k in g.keys})
+            diags.warning(msg.SINGULAR, None, bodies=", ".join(bodies), are="is" if len(bodies) == 1 else "are")
+        if g.system.ncols and not br.singular:
             N = null_basis(br.fit.J)
             per_root = [root_freedom(N, c, L) for c in range(len(g.roots))]
         else:

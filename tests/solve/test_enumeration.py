@@ -1,0 +1,127 @@
+"""Every discrete solution, by a complete method: small loops with known solution counts,
+a singular (toggle) position, the true count of combined branches, and an honest error
+when the numeric search fails. Checked against the independent oracle."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rapt.diagnostics import Code
+from rapt.pipeline import SolveOptions, solve_source
+from rapt.solve.numeric.homotopy import start_roots, track
+from tests.support import oracle
+
+
+def _hinge(a: str, b: str, x: float, y: float, n: int) -> tuple[list[str], list[str], list[str]]:
+    fa = [f"  H{n} = HOLE/ {x},{y},0, 0,0,1, 2", f"  P{n} = FACE/ {x},{y},0, 0,0,1"]
+    fb = [f"  S{n} = SHAFT/ {x},{y},0, 0,0,-1, 2", f"  Q{n} = FACE/ {x},{y},0, 0,0,-1"]
+    return fa, fb, [f"FITS / S{n} OF {b}, H{n} OF {a}", f"AGAINST / Q{n} OF {b}, P{n} OF {a}"]
+
+
+def linkage(hinges: list[tuple[str, str, float, float]], copies: int = 1) -> str:
+    """Revolute joints (FITS + AGAINST) drawn in place; `copies` independent copies."""
+    lines: list[str] = []
+    rels: list[str] = []
+    for c in range(copies):
+        feats: dict[str, list[str]] = {}
+        for n, (a, b, x, y) in enumerate(hinges):
+            a2, b2 = (a if a == "G" or copies == 1 else f"{a}{c}"), (b if b == "G" or copies == 1 else f"{b}{c}")
+            fa, fb, rel = _hinge(a2, b2, x, y, 10 * c + n)
+            feats.setdefault(a2, []).extend(fa)
+            feats.setdefault(b2, []).extend(fb)
+            rels += rel
+        for body, fs in feats.items():
+            if body == "G" and c:
+                continue
+            lines += [f"{body} = BODY/", *fs, "TERBOD"]
+    if copies > 1:  # the ground's features of every copy in one body
+        ground = [ln for c in range(copies) for n, (a, b, x, y) in enumerate(hinges) if a == "G"
+                  for ln in _hinge("G", b, x, y, 10 * c + n)[0]]
+        lines = [ln for ln in lines]
+        start = lines.index("G = BODY/")
+        end = lines.index("TERBOD", start)
+        lines[start + 1:end] = ground
+    return "\n".join(lines + ["FIX / G"] + rels + ["FINI"]) + "\n"
+
+
+TRIANGLE = [("G", "A", 0, 0), ("A", "B", 10, 0), ("G", "B", 4, 7)]
+TOGGLE = [("G", "A", 0, 0), ("A", "B", 10, 0), ("G", "B", 20, 0)]
+
+
+def _solve(source: str, **opts: object):
+    solved = solve_source(source, "<test>", SolveOptions(**opts))  # type: ignore[arg-type]
+    assert not solved.diagnostics.has_errors, [d.message for d in solved.diagnostics]
+    return solved
+
+
+def _poses(sol) -> dict:
+    return {(b, s.index): p.pose for s in sol.situations for b, p in s.bodies.items()}
+
+
+def test_the_start_system_has_every_root_of_unity() -> None:
+    roots = start_roots([2, 3])
+    assert roots.shape == (6, 2)
+    np.testing.assert_allclose(roots[:, 0] ** 2, 1.0, atol=1e-12)
+    np.testing.assert_allclose(roots[:, 1] ** 3, 1.0, atol=1e-12)
+
+
+def test_the_homotopy_finds_every_root_of_a_small_system() -> None:
+    # x^2 = 2 and x y = 1: two real roots (+-sqrt 2, +-1/sqrt 2); total degree 4
+    def F(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        x, y = X[:, 0], X[:, 1]
+        f = np.stack([x * x - 2.0, x * y - 1.0], axis=1)
+        J = np.zeros((X.shape[0], 2, 2), dtype=complex)
+        J[:, 0, 0] = 2 * x
+        J[:, 1, 0] = y
+        J[:, 1, 1] = x
+        return f, J
+
+    ends = track(F, [2, 2], np.random.default_rng(1))
+    assert ends.failed == 0
+    real = sorted(float(p[0].real) for p in ends.points if np.max(np.abs(p.imag)) < 1e-8)
+    np.testing.assert_allclose(real, [-np.sqrt(2), np.sqrt(2)], atol=1e-9)
+
+
+def test_a_rigid_triangle_declared_assembled_has_its_mirror_too() -> None:
+    solved = _solve(linkage(TRIANGLE))
+    sol = solved.solution
+    assert sol.branches == 2 and sol.branches_complete
+    for k in range(2):
+        s = _solve(linkage(TRIANGLE), branch=k).solution
+        oracle.assert_all_hold(solved.model, _poses(s), tol=1e-9)
+        assert s.dof("A", 0) == 0 and s.dof("B", 0) == 0
+    a = _solve(linkage(TRIANGLE), branch=0).solution.pose("B", 0)
+    b = _solve(linkage(TRIANGLE), branch=1).solution.pose("B", 0)
+    assert np.max(np.abs(a - b)) > 1.0   # the mirror assembly is another place
+
+
+def test_a_branch_past_the_count_is_a_usage_error() -> None:
+    solved = solve_source(linkage(TRIANGLE), "<test>", SolveOptions(branch=2))
+    assert [d.code for d in solved.diagnostics.errors] == [Code.BAD_BRANCH]
+    assert "2 branches" in solved.diagnostics.errors[0].message
+
+
+def test_the_block_on_a_fence_and_a_stop_has_two_solutions_and_says_so_completely() -> None:
+    from pathlib import Path
+
+    src = (Path(__file__).resolve().parents[2] / "examples" / "pin_against_wall.rapt").read_text()
+    sol = _solve(src).solution
+    assert sol.branches == 2 and sol.branches_complete
+
+
+def test_the_toggle_triangle_is_rigid_singular_and_one_branch() -> None:
+    solved = _solve(linkage(TOGGLE))
+    sol = solved.solution
+    assert sol.branches == 1 and sol.branches_complete
+    assert sol.dof("A", 0) == 0 and sol.dof("B", 0) == 0
+    warnings = [d for d in solved.diagnostics if d.code is Code.SINGULAR]
+    assert warnings and "A" in warnings[0].message and "B" in warnings[0].message
+    # located near the flat position (the double root), every relation holding
+    oracle.assert_all_hold(solved.model, _poses(sol), tol=1e-9)
+    assert np.max(np.abs(sol.pose("B", 0)[:3, 3])) < 1e-4
+
+
+@pytest.mark.slow
+def test_independent_triangles_multiply_their_counts() -> None:
+    sol = _solve(linkage(TRIANGLE, copies=4)).solution
+    assert sol.branches == 16 and sol.branches_complete
