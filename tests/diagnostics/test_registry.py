@@ -1,5 +1,5 @@
 """The registry holds every message: each a template and one code, every code documented,
-and no call site in the front end writing message text or reporting a bare code."""
+and no call site writing message text or reporting a bare code."""
 from __future__ import annotations
 
 import ast
@@ -12,11 +12,8 @@ from rapt.diagnostics import Code, Diagnostics, Severity, Span
 from rapt.diagnostics import codes as msg
 
 ROOT = Path(__file__).resolve().parents[2]
-# the modules whose call sites name their messages (reduce/, solve/ and pipeline.py still
-# report some codes the legacy way; see msg.LEGACY)
-NAMED = sorted([*(ROOT / "src/rapt/syntax").glob("*.py"), *(ROOT / "src/rapt/diagnostics").glob("*.py"),
-                ROOT / "src/rapt/model/build.py", ROOT / "src/rapt/model/robots.py", ROOT / "src/rapt/cli.py",
-                *(ROOT / "src/rapt/robot").glob("*.py")])
+# every module: each call site names a registered message
+NAMED = sorted((ROOT / "src/rapt").rglob("*.py"))
 
 
 def test_every_code_has_a_message_but_the_reserved_ones() -> None:
@@ -52,17 +49,13 @@ def test_a_report_fills_the_message_and_files_it_under_its_code() -> None:
     assert note.notes == (("B is first defined here", Span(1, 1, 1, 2)),)
 
 
-def test_the_legacy_codes_still_report_and_no_other_code_does() -> None:
+def test_a_bare_code_is_no_message() -> None:
     d = Diagnostics()
-    assert d.error(Code.INCONSISTENT, None, message="x").message == "these relations cannot all hold: x"
-    assert d.warning(Code.REDUNDANT, None, statement="FIX / B").message == msg.REDUNDANT.format(statement="FIX / B")
-    assert d.error(Code.BAD_BRANCH, None, message="--branch 3").code is Code.BAD_BRANCH
-    with pytest.raises(TypeError):
-        d.error(Code.SYNTAX, None, message="free text")
-    # the new messages for those call sites say what the old ones said
-    assert msg.INCONSISTENT.format(what="A and B cannot be related as stated", size="1", lines="3, 4") == \
-        msg.LEGACY[Code.INCONSISTENT].format(
-            message="A and B cannot be related as stated; violated by 1 (statements on lines 3, 4)")
+    for code in (Code.INCONSISTENT, Code.SYNTAX, Code.REDUNDANT):
+        with pytest.raises(TypeError):
+            d.error(code, None)  # type: ignore[arg-type]
+    with pytest.raises(TypeError):   # an argument the template does not name
+        d.error(msg.REDUNDANT, None, statement="FIX / B", notes=())
 
 
 def _reports(path: Path) -> list[tuple[int, ast.expr]]:
@@ -77,7 +70,7 @@ def _reports(path: Path) -> list[tuple[int, ast.expr]]:
 
 
 @pytest.mark.parametrize("path", NAMED, ids=lambda p: p.name)
-def test_front_end_call_sites_name_a_registered_message(path: Path) -> None:
+def test_call_sites_name_a_registered_message(path: Path) -> None:
     for line, arg in _reports(path):
         if isinstance(arg, ast.Attribute) and isinstance(arg.value, ast.Name):
             assert arg.value.id == "msg", f"{path.name}:{line} reports {ast.unparse(arg)}, not a registered message"
@@ -97,20 +90,17 @@ def test_hints_are_searched_within_a_budget() -> None:
     assert suggest.budget == 1
 
 
-def test_the_solving_messages_say_what_their_call_sites_write_today() -> None:
-    # reduce/ and solve/ still build these texts themselves (the legacy way): switched to
-    # the registry's messages, the output must not change
+def test_the_solving_messages_read_as_documented() -> None:
     conflict = msg.CANNOT_BE_RELATED.format(a="BASE in S0", b="PLATE in S0")
-    assert msg.INCONSISTENT.format(what=conflict, size=f"{1.0:.3g}", lines="16, 17") == (
+    assert msg.INCONSISTENT.format(what=conflict, size="1 mm", lines="16, 17") == (
         "these relations cannot all hold: BASE in S0 and PLATE in S0 cannot be related as stated; "
-        "violated by 1 (statements on lines 16, 17)")
+        "violated by 1 mm (statements on lines 16, 17)")
     assert msg.CANNOT_SATISFY_ITSELF.format(node="A in S1") == "A in S1 cannot satisfy its own relation"
     assert msg.CYCLE_CANNOT_CLOSE.format(a="A in S0", b="B in S0") == "the cycle through A in S0 and B in S0 cannot close"
-    size = msg.LEAST_VIOLATION_AT.format(size=f"{0.5:.3g}", unit="mm", line=7)
+    size = msg.LEAST_VIOLATION_AT.format(size="0.5 mm", line=7)
     assert msg.INCONSISTENT_NUMERIC.format(size=size, lines="7, 8") == (
         "these relations cannot all hold: no position satisfies them all (least violation 0.5 mm at line 7); "
         "statements on lines 7, 8")
-    assert msg.LEAST_VIOLATION.format(size="0.1", unit="rad") == "0.1 rad"
     assert msg.INVOLVED.format(statement="FIX / B") == "involved: FIX / B"
     assert msg.UNRESOLVED_AFTER_SYMBOLIC.format(statement="FITS / A OF B, C OF D", size=f"{0.25:.3g}") == \
         "FITS / A OF B, C OF D does not hold after the symbolic stage (off by 0.25); not solved"

@@ -64,3 +64,30 @@ def test_one_motion_one_sign_and_no_rounding_noise() -> None:
     t = freedom_of_twists(np.array([[1.22465e-16, -1.0, 0.0, 0.0, 0.0, 0.0]]))
     assert t.describe() == "translation along (0, 1, 0)"
     assert t.motions[0].axis[1] == 1.0
+
+
+def test_every_placement_of_every_example_has_one_motion_per_dof_within_its_twists() -> None:
+    """The walk gives twists and a sentence; the motions are derived from the twists when
+    read, and each lies in their span."""
+    from pathlib import Path
+
+    from rapt import solve_source
+
+    root = Path(__file__).resolve().parents[2] / "examples"
+    seen = 0
+    for path in sorted(root.glob("*.rapt")):
+        solved = solve_source(path.read_text(), str(path))
+        if solved.solution is None:
+            continue
+        for s in solved.solution.situations:
+            for p in s.bodies.values():
+                f = p.freedom
+                assert len(f.motions) == f.dof == f.twists.shape[0], (path.name, p.body)
+                if f.dof in (0, 6):
+                    continue
+                seen += 1
+                for m in f.motions:
+                    xi = _twist(m)
+                    coef, *_ = np.linalg.lstsq(f.twists.T, xi, rcond=None)
+                    assert np.allclose(f.twists.T @ coef, xi, atol=1e-6), (path.name, p.body, m)
+    assert seen > 10

@@ -282,9 +282,12 @@ def test_solve_options_are_frozen_and_checked():
 
 
 def test_numeric_options_are_read():
-    # the branch search numbers at most max_branches combinations
+    # the branch search numbers at most max_branches combinations; the count stays the true one
     assert _solve(PIN).solution.branches == 2
-    assert _solve(PIN, max_branches=1).solution.branches == 1
+    assert _solve(PIN, max_branches=1).solution.branches == 2
+    capped = solve_source(PIN.read_text(), str(PIN), SolveOptions(max_branches=1, branch=1))
+    assert [d.message for d in capped.diagnostics.errors] == [
+        "--branch 1: there are 2 branches, of which the nearest 1 are numbered (0..0)"]
     # one seed, one answer: the random starts repeat exactly
     a = _poses(_solve(PIN, seed=7, branch=1).solution)
     b = _poses(_solve(PIN, seed=7, branch=1).solution)

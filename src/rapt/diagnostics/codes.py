@@ -84,6 +84,8 @@ class Code(Enum):
     COPY_ROBOT = "copy-robot"
     # --- solving --------------------------------------------------------------------
     INCONSISTENT = "inconsistent"
+    NO_SOLUTION_FOUND = "no-solution-found"
+    SINGULAR = "singular"
     REDUNDANT = "redundant"
     UNRESOLVED = "unresolved"
     NOT_CONVERGED = "not-converged"
@@ -321,13 +323,19 @@ INCONSISTENT = Message("these relations cannot all hold: {what}; violated by {si
                        C.INCONSISTENT)
 INCONSISTENT_NUMERIC = Message("these relations cannot all hold: no position satisfies them all "
                                "(least violation {size}); statements on lines {lines}", C.INCONSISTENT)
+NO_SOLUTION_FOUND = Message("no position found that satisfies them all (least violation {size}); statements on "
+                            "lines {lines}; the relations may still be consistent: the numeric search failed, it "
+                            "proved nothing", C.NO_SOLUTION_FOUND)
+SINGULAR = Message("{bodies} {are} at a singular position (a toggle or dead centre): the relations hold, "
+                   "but to first order they allow motions that no finite motion follows", C.SINGULAR)
+REDUNDANT_AT_SOLUTION = Message("{statement} is redundant: at the solution its rows add no rank to the others",
+                                C.REDUNDANT)
 # the {what} of INCONSISTENT
 CANNOT_BE_RELATED = Text("{a} and {b} cannot be related as stated")
 CANNOT_SATISFY_ITSELF = Text("{node} cannot satisfy its own relation")
 CYCLE_CANNOT_CLOSE = Text("the cycle through {a} and {b} cannot close")
 # the {size} of INCONSISTENT_NUMERIC
-LEAST_VIOLATION = Text("{size} {unit}")
-LEAST_VIOLATION_AT = Text("{size} {unit} at line {line}")
+LEAST_VIOLATION_AT = Text("{size} at line {line}")   # size: diagnostics.figures.violation_text
 INVOLVED = Text("involved: {statement}")
 # figures with their units (rapt.diagnostics.figures)
 LENGTH = Text("{value} mm")
@@ -352,6 +360,8 @@ UNRESOLVED_NOT_A_COSET = Message("{statement} is not a coset relation; left to t
 # --- the command line --------------------------------------------------------------------------
 NO_SUCH_BRANCH = Message("--branch {branch}: there is 1 branch (0..0)", C.BAD_BRANCH)
 NO_SUCH_BRANCHES = Message("--branch {branch}: there are {count} branches (0..{last})", C.BAD_BRANCH)
+NO_SUCH_NUMBERED_BRANCH = Message("--branch {branch}: there are {count} branches, of which the nearest {numbered} "
+                                  "are numbered (0..{last})", C.BAD_BRANCH)
 MAX_CYCLE_TOO_SMALL = Message("--max-cycle must be {least} or more ({least}: no cycle is chained), got {value}",
                               C.BAD_OPTION)
 EXPLAIN_UNKNOWN = Message("--explain {name}: the program has no body {name}{hint}", C.BAD_OPTION)
@@ -375,29 +385,15 @@ NOT_SHOWN = Text("{count} more not shown (errors: {errors}, warnings: {warnings}
 
 del C
 
-# The templates a code stood for when a call site passed the Code itself
-# (``diags.error(Code.INCONSISTENT, span, message=...)``), the way reduce/ and solve/
-# still report: kept so they work until they name their messages. Only these codes.
-LEGACY: dict[Code, Message] = {
-    Code.INCONSISTENT: Message("these relations cannot all hold: {message}", Code.INCONSISTENT),
-    Code.REDUNDANT: REDUNDANT,
-    Code.UNRESOLVED: Message("{message}", Code.UNRESOLVED),
-    Code.BAD_BRANCH: Message("{message}", Code.BAD_BRANCH),
-}
-
-
 def message_of(what: "Message | Code") -> Message:
-    """The message to report: `what` itself, or the legacy template of a code."""
+    """The message to report: a registered Message (a bare Code has no text of its own)."""
     if isinstance(what, Message):
         return what
-    legacy = LEGACY.get(what)
-    if legacy is None:
-        raise TypeError(f"report a Message, not the code {what!r}: the registry names every message")
-    return legacy
+    raise TypeError(f"report a Message, not the code {what!r}: the registry names every message")
 
 
 def messages() -> dict[str, Message]:
-    """Every registered message by its constant's name (the legacy templates left out)."""
+    """Every registered message by its constant's name."""
     return {name: value for name, value in globals().items() if type(value) is Message}
 
 

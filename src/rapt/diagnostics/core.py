@@ -160,24 +160,23 @@ class Diagnostics:
     def report(
         self,
         severity: Severity,
-        message: Message | Code,
+        message: Message,
         span: Span | None,
         /,
         *,
         notes: tuple[tuple[str, Span | None], ...] = (),
         **args: object,
     ) -> Diagnostic:
-        """Report `message` (a registered Message; a bare Code only where the registry
-        keeps its legacy template) filled with `args`; `notes` are (text, span) pairs,
-        each text a registered `Text` formatted."""
+        """Report `message` (a registered Message) filled with `args`; `notes` are
+        (text, span) pairs, each text a registered `Text` formatted."""
         m = message_of(message)
         return self._add(Diagnostic(severity, m.code, m.format(**args), span, notes))
 
-    def error(self, message: Message | Code, span: Span | None, /, **args: object) -> Diagnostic:
+    def error(self, message: Message, span: Span | None, /, **args: object) -> Diagnostic:
         m = message_of(message)
         return self._add(Diagnostic(Severity.ERROR, m.code, m.format(**args), span))
 
-    def warning(self, message: Message | Code, span: Span | None, /, **args: object) -> Diagnostic:
+    def warning(self, message: Message, span: Span | None, /, **args: object) -> Diagnostic:
         m = message_of(message)
         return self._add(Diagnostic(Severity.WARNING, m.code, m.format(**args), span))
 

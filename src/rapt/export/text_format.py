@@ -56,6 +56,12 @@ def robot_lines(sol: "Solution", index: int) -> list[str]:
     return lines
 
 
+def _searched(sol: "Solution") -> bool:
+    """Whether a numeric search placed some body (its count of solutions is then a lower
+    bound unless a complete method found them)."""
+    return any(p.method is Method.NUMERIC for s in sol.situations for p in s.bodies.values())
+
+
 def to_text(solved: "Solved", *, explain: str | None = None) -> str:
     sol = solved.solution
     if sol is None or solved.diagnostics.has_errors:
@@ -84,7 +90,10 @@ def to_text(solved: "Solved", *, explain: str | None = None) -> str:
             lines.append(f"  line {a.line:<4} {a.text:<{width}}  {_num(a.amount)} {a.unit}{how}")
         lines.append("")
     if sol.branches > 1:
-        lines.append(f"{sol.branches} discrete solutions; showing branch {sol.branch} (pick another with --branch K)")
+        count = f"{sol.branches}" if sol.branches_complete else f"at least {sol.branches}"
+        lines.append(f"{count} discrete solutions; showing branch {sol.branch} (pick another with --branch K)")
+    elif not sol.branches_complete and sol.complete and _searched(sol):
+        lines.append("1 solution found by the numeric search; others are not excluded")
     if sol.residue:
         lines.append("not solved (residue):")
         lines.extend(f"  {r}" for r in sol.residue)

@@ -67,7 +67,9 @@ class Freedom:
     dof: int
     description: str
     twists: np.ndarray
-    motions: tuple[Motion, ...] = ()
+    # the readable basis of the motions; None: derived from ``twists`` when first read
+    # (the freedom walk gives twists and a sentence; most callers never read the motions)
+    given_motions: tuple[Motion, ...] | None = None
     group: Subgroup | None = None
     shared_with: tuple[str, ...] = ()
     amounts: tuple[str, ...] = ()
@@ -75,6 +77,15 @@ class Freedom:
 
     def describe(self) -> str:
         return self.description
+
+    @property
+    def motions(self) -> tuple[Motion, ...]:
+        """One motion per DOF (kind, axis, point, pitch), in world coordinates."""
+        m = self.given_motions
+        if m is None:
+            m = freedom_of_twists(self.twists).given_motions if self.dof else ()
+            object.__setattr__(self, "given_motions", m)   # a cache: the value is the same
+        return m or ()
 
 
 # -- formatting --------------------------------------------------------------------------------
@@ -101,11 +112,12 @@ def canonical_axis(u: np.ndarray | Vec3 | tuple[float, ...]) -> Vec3:
             if x < 0:
                 a = -a
             break
-    return (float(a[0]), float(a[1]), float(a[2]))
+    return (float(a[0]) + 0.0, float(a[1]) + 0.0, float(a[2]) + 0.0)
 
 
 def _v3(a: np.ndarray | tuple[float, ...]) -> Vec3:
-    return (float(a[0]), float(a[1]), float(a[2]))
+    """A plain triple, with no negative zeros (-0.0 + 0.0 is 0.0)."""
+    return (float(a[0]) + 0.0, float(a[1]) + 0.0, float(a[2]) + 0.0)
 
 
 # -- from a subgroup ----------------------------------------------------------------------------

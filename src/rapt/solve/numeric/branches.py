@@ -22,6 +22,7 @@ import numpy as np
 from rapt.algebra import transforms as tf
 from rapt.solve.check import Key
 from rapt.solve.numeric.buildup import build_up
+from rapt.solve.numeric.enumerate import Enumeration
 from rapt.solve.numeric.grouping import Group
 from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
 from rapt.solve.numeric.nullspace import isolated
@@ -32,7 +33,8 @@ from rapt.solve.options import SolveOptions
 LARGE_GROUP = 10          # above this many roots, the first fit is short (`seed_fit_large`)
 WIDE_GROUP = 30           # above this many roots, at most WIDE_GROUP_STARTS further starts
 WIDE_GROUP_STARTS = 3
-MAX_COMBINATIONS = 4096   # combinations of branches enumerated before the nearest are kept
+MAX_COMBINATIONS = 4096
+BUILD_UPS = 3             # build-ups tried (each on fresh random starts) before a group is given up   # combinations of branches enumerated before the nearest are kept
 
 
 @dataclass
@@ -43,14 +45,25 @@ class Branch:
     fit: Fit
     poses: dict[Key, np.ndarray]
     distance: float = 0.0
+    singular: bool = False     # an isolated solution with first-order motion (a toggle): dof 0
 
 
 @dataclass(frozen=True, eq=False)
 class GroupResult:
-    """The branches found (the seed's first), and the best fit (for a conflict report)."""
+    """The branches found (the seed's first), the best fit (for a conflict report), and
+    whether `branches` are all the group's solutions by a complete method."""
 
     branches: list[Branch]
     best: Fit
+    complete: bool = False
+
+
+def from_enumeration(group: Group, found: Enumeration) -> GroupResult:
+    """The branches of a complete enumeration (none: no real solution, a proof)."""
+    sysm = group.system
+    branches = [Branch(f, sysm.poses(f.roots, False), singular=sing) for f, sing in zip(found.fits, found.singular)]
+    best = found.fits[0] if found.fits else levenberg_marquardt(sysm, list(group.seeds), max_iter=1)
+    return GroupResult(branches, best, found.complete)
 
 
 def solve_group(group: Group, options: SolveOptions, rng: np.random.Generator) -> GroupResult:
@@ -60,8 +73,10 @@ def solve_group(group: Group, options: SolveOptions, rng: np.random.Generator) -
     starts = options.starts
     first_cap = caps.seed_fit if len(group.roots) <= LARGE_GROUP else caps.seed_fit_large
     fit = levenberg_marquardt(sysm, list(group.seeds), max_iter=first_cap)
-    if not fit.ok:
-        # far from the seed: build it up body by body
+    for _ in range(BUILD_UPS):
+        if fit.ok:
+            break
+        # far from the seed: build it up body by body (again, on other random starts)
         f = levenberg_marquardt(sysm, build_up(group, rng, starts, caps), max_iter=caps.build_up)
         if f.error < fit.error:
             fit = f
