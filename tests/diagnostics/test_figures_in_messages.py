@@ -40,3 +40,12 @@ def test_violation_text_names_each_part_that_is_not_zero() -> None:
     assert violation_text(1.5, math.radians(45)) == "1.5 mm and 45 deg"
     assert violation_text(0.0, math.pi - 1e-6).endswith("wrong way round")
     assert not violation_text(0.0, math.radians(170)).endswith("wrong way round")
+
+
+def test_a_numeric_conflict_gives_the_angle_off_in_degrees() -> None:
+    # a roller fixed upright cannot lie against the bench: its axis is 90 deg off
+    src = ("BENCH = BODY/\n  TOP = FACE/ 0, 0, 0,  0, 0, 1\nTERBOD\nROLLER = BODY/\n"
+           "  BARREL = SHAFT/ 0, 0, 0,    0, 0, 1, 25\nTERBOD\nFIX / BENCH\nFIX / ROLLER\n"
+           "AGAINST / BARREL OF ROLLER, TOP OF BENCH\nFINI\n")
+    (err,) = solve_source(src, "<roller>").diagnostics.errors
+    assert err.code.value == "inconsistent" and "least violation 90 deg at line 9" in err.message, err.message

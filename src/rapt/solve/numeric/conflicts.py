@@ -15,6 +15,7 @@ settled bodies that the symbolic rules placed).
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -148,7 +149,9 @@ def _violation(final: Fit, system: System, lins: list[Linear]) -> str:
             break
         row += m
     size = abs(float(raw[j]))
-    text = violation_text(size, 0.0) if linear else violation_text(0.0, size)
+    # an angular row is the sine of the angle off (a dot or cross product of unit vectors),
+    # which is the angle in rad while it is small
+    text = violation_text(size, 0.0) if linear else violation_text(0.0, math.asin(size) if size <= 1.0 else size)
     if where is None:
         return text
     return msg.LEAST_VIOLATION_AT.format(size=text, line=where.line)
