@@ -46,6 +46,8 @@ def _arg_parser() -> _Parser:
                         f"which chains none)")
     s.add_argument("--branch", type=int, default=None, help="pick another discrete solution branch")
     s.add_argument("--no-numeric", action="store_true", help="symbolic reduction only; report the residue")
+    s.add_argument("--tolerance", type=float, default=None, metavar="MM",
+                   help="accept relations that hold to within MM, solved as a best fit (overrides TOLER/'s length)")
     v = sub.add_parser("view", help="an offline 3D view: every situation as HTML, or one as glTF")
     v.add_argument("file")
     v.add_argument("-o", "--output", default=None, metavar="OUT",
@@ -88,6 +90,8 @@ def main(argv: Sequence[str] | None = None, *, stdout: TextIO | None = None, std
         return _usage_error(err, msg.NO_COMMAND)
     if args.command == "solve" and args.max_cycle < MIN_CYCLE:
         return _usage_error(err, msg.MAX_CYCLE_TOO_SMALL, value=args.max_cycle, least=MIN_CYCLE)
+    if args.command == "solve" and args.tolerance is not None and not 0.0 < args.tolerance < float("inf"):
+        return _usage_error(err, msg.TOLERANCE_OPTION, value=args.tolerance)
     try:
         source = _read(args.file)
     except OSError as exc:
@@ -133,7 +137,7 @@ def _solve(args: argparse.Namespace, source: str, out: TextIO, err: TextIO) -> i
     from rapt.pipeline import SolveOptions, solve_source
 
     options = SolveOptions(max_cycle=args.max_cycle, numeric=not args.no_numeric, branch=args.branch,
-                           explain=args.explain)
+                           explain=args.explain, tolerance=args.tolerance)
     solved = solve_source(source, args.file, options)
     diags = solved.diagnostics
     # --explain BODY names a body of the program: known only once it is checked (the

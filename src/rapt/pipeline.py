@@ -21,9 +21,11 @@ from rapt.reduce.engine import reduce_network
 from rapt.solve.actions import action_amounts
 from rapt.solve.options import SolveOptions
 from rapt.solve.pending import unsupported
+from rapt.solve.batch_check import batched_violations
+from rapt.solve.task_tolerance import TaskTolerance, accepting_hint, best_fit, report_misfit, task_tolerance
 from rapt.solve.solver import model_scale, report_residue, solve_symbolic, describe_numeric_freedom
 from rapt.results import Checked, Solved
-from rapt.solve.result import Solution
+from rapt.solve.result import Method, Solution
 from rapt.syntax import parse
 from rapt.syntax.parser import StatementReader
 
@@ -96,7 +98,8 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
 def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> Solution | None:
     """Every body's pose in every situation, and the amounts of the actions."""
     scale = model_scale(model)
-    tol = DEFAULT_TOL.scaled(scale)
+    within = task_tolerance(model, options.tolerance, scale)
+    tol = DEFAULT_TOL.scaled(scale) if within is None else within.algebra(scale)
     network = build_network(model)
     reduction = reduce_network(network, diags, max_cycle=options.max_cycle, tol=tol, report=False)
     if reduction.conflicts:
@@ -105,22 +108,48 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
                                        tol=tol, report=False).conflicts)
 
         conflict = reduction.conflicts[0]
-        emit(conflict, diags, minimal_sources(model, conflict, conflicts_in))
+        def accepts(within: TaskTolerance) -> bool:
+            return not reduce_network(build_network(model), Diagnostics(), max_cycle=options.max_cycle,
+                                      tol=within.algebra(scale), report=False).conflicts
+
+        emit(conflict, diags, minimal_sources(model, conflict, conflicts_in),
+             accepting_hint(conflict.linear, conflict.angular, scale, accepts))
         return None
     solution, residue = solve_symbolic(model, network, reduction, diags, tol, scale, explain=options.explain)
     if (residue.nodes or residue.statements) and options.numeric:
         from rapt.solve.numeric import solve_residue
 
-        solution = solve_residue(model, network, reduction, solution, residue, diags, options)
+        solution = solve_residue(model, network, reduction, solution, residue, diags, options, within)
         solution = describe_numeric_freedom(solution)
     if diags.has_errors:
         return None
+    if within is not None and solution.complete:
+        solution = _fit_within(model, solution, within, scale, diags)
     report_residue(solution, residue, model, diags)
     if not options.numeric and not solution.complete:
         # the caller turned the numeric back end off: what it would have finished is not
         # solved, and saying so is an error (the solution is still returned, marked)
         diags.error(msg.NOT_SOLVED_WITHOUT_NUMERIC, None, count=len(solution.residue))
     solution.actions = action_amounts(model, solution)
+    return solution
+
+
+def _fit_within(model: Model, solution: Solution, within: TaskTolerance, scale: float, diags: Diagnostics) -> Solution:
+    """Within the task's tolerance: the relations left violated refitted as a least-squares
+    best fit (task_tolerance.best_fit), and said once (`misfit`)."""
+    poses = {(b, s.index): p.pose for s in solution.situations for b, p in s.bodies.items()}
+    lines = [v.line for v in batched_violations(model, poses, scale)]
+    if not lines:
+        return solution
+    fitted = best_fit(model, poses, lines, within, scale)
+    if fitted is not None:
+        poses.update(fitted)
+        solution = replace(solution, situations=[
+            replace(s, bodies={b: (replace(p, pose=fitted[(b, s.index)], method=Method.NUMERIC)
+                                   if (b, s.index) in fitted else p)
+                               for b, p in s.bodies.items()}) for s in solution.situations])
+        lines = [v.line for v in batched_violations(model, poses, scale)]
+    report_misfit(model, poses, lines, scale, diags)
     return solution
 
 

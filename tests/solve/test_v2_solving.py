@@ -1,6 +1,6 @@
 """Solving the version 2 statements that need no coupled solving: known amounts, OFFSET with
 a known distance, several parts in one GRASP, COPY/; and the honest stops: a use of an
-unknown amount (`amount-unsupported`) and TOLER/ (`toler-not-applied`, solved as before).
+unknown amount (`amount-unsupported`); a consistent program within a TOLER/ as before.
 Every solution is held to the independent oracle (tests/support/oracle.py)."""
 from __future__ import annotations
 
@@ -136,11 +136,11 @@ def test_an_unknown_amount_stops_solving_with_one_diagnostic_at_its_first_use(tm
     solved("W = AMOUNT/\n" + RACK)
 
 
-def test_toler_is_read_warned_about_and_solved_as_without_it() -> None:
+def test_a_consistent_program_within_a_toler_solves_as_without_it() -> None:
+    # (tests/solve/test_tolerance.py: what the tolerance accepts)
     plain, _ = solved(RACK)
     s = solve_source("TOLER/ 0.01, 0.1\n" + RACK, "p.rapt")
-    assert [(d.severity.value, d.code.value, d.span.line) for d in s.diagnostics] == [  # type: ignore[union-attr]
-        ("warning", "toler-not-applied", 1)]
+    assert list(s.diagnostics) == []
     assert s.solution is not None and s.model is not None and s.model.tolerance is not None
     for body in ("BASE", "PLATE"):
         np.testing.assert_array_equal(s.solution.pose(body, 0), plain.pose(body, 0))

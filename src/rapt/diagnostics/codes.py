@@ -84,6 +84,7 @@ class Code(Enum):
     COPY_ROBOT = "copy-robot"
     # --- solving --------------------------------------------------------------------
     INCONSISTENT = "inconsistent"
+    MISFIT = "misfit"
     NO_SOLUTION_FOUND = "no-solution-found"
     SINGULAR = "singular"
     REDUNDANT = "redundant"
@@ -91,7 +92,6 @@ class Code(Enum):
     NOT_CONVERGED = "not-converged"
     MULTIPLE_SOLUTIONS = "multiple-solutions"
     AMOUNT_UNSUPPORTED = "amount-unsupported"
-    TOLER_NOT_APPLIED = "toler-not-applied"
     # --- the command line -------------------------------------------------------------
     BAD_BRANCH = "bad-branch"
     BAD_OPTION = "bad-option"
@@ -319,8 +319,15 @@ FIRST_TOLER = Text("the first TOLER/ is here")
 FIRST_RELATION = Text("the first relation is here")
 
 # --- solving (reduce/, solve/): the texts their call sites write today ------------------------
-INCONSISTENT = Message("these relations cannot all hold: {what}; violated by {size} (statements on lines {lines})",
-                       C.INCONSISTENT)
+INCONSISTENT = Message("these relations cannot all hold: {what}; violated by {size} (statements on lines {lines})"
+                       "{hint}", C.INCONSISTENT)
+# the {hint} of INCONSISTENT: for a violation small enough to be rounding in a drawing
+TOLERANCE_WOULD_ACCEPT = Text("; within a tolerance it is solved as a best fit: TOLER/ {length} (or --tolerance "
+                              "{length}) would accept it")
+TOLERANCE_WOULD_ACCEPT_ANGLE = Text("; within a tolerance it is solved as a best fit: TOLER/ {length}, {angle} "
+                                    "would accept it")
+MISFIT = Message("{count} relations hold only within the tolerance (solved as a best fit): the largest misfit is "
+                 "{size}, at line {line} (statements on lines {lines})", C.MISFIT)
 INCONSISTENT_NUMERIC = Message("these relations cannot all hold: no position satisfies them all "
                                "(least violation {size}); statements on lines {lines}", C.INCONSISTENT)
 NO_SOLUTION_FOUND = Message("no position found that satisfies them all (least violation {size}); statements on "
@@ -352,8 +359,6 @@ UNRESOLVED_AFTER_SYMBOLIC = Message("{statement} does not hold after the symboli
 AMOUNT_UNSUPPORTED = Message("{statement} uses the unknown amount {name}, and solving for unknown amounts is not "
                              "supported yet (it comes in a later version): give {name} a value "
                              "({name} = AMOUNT/ value) or write a number", C.AMOUNT_UNSUPPORTED)
-TOLER_NOT_APPLIED = Message("TOLER/ is read but not applied yet: relations must still hold to rounding error "
-                            "(solving to within the tolerance comes in a later version)", C.TOLER_NOT_APPLIED)
 UNRESOLVED_NOT_A_COSET = Message("{statement} is not a coset relation; left to the numeric back end, not solved",
                                  C.UNRESOLVED)
 
@@ -362,6 +367,7 @@ NO_SUCH_BRANCH = Message("--branch {branch}: there is 1 branch (0..0)", C.BAD_BR
 NO_SUCH_BRANCHES = Message("--branch {branch}: there are {count} branches (0..{last})", C.BAD_BRANCH)
 NO_SUCH_NUMBERED_BRANCH = Message("--branch {branch}: there are {count} branches, of which the nearest {numbered} "
                                   "are numbered (0..{last})", C.BAD_BRANCH)
+TOLERANCE_OPTION = Message("--tolerance must be a length in mm greater than 0, got {value}", C.BAD_OPTION)
 MAX_CYCLE_TOO_SMALL = Message("--max-cycle must be {least} or more ({least}: no cycle is chained), got {value}",
                               C.BAD_OPTION)
 EXPLAIN_UNKNOWN = Message("--explain {name}: the program has no body {name}{hint}", C.BAD_OPTION)

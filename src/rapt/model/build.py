@@ -428,7 +428,9 @@ class ModelBuilder:
             assert fa.radius is not None and fb.radius is not None
             if not (fa.radius > 0 and fb.radius > 0):  # bad-radius, reported at the feature
                 bad = True
-            elif abs(fa.radius - fb.radius) > _RADIUS_TOL * max(1.0, abs(fa.radius), abs(fb.radius)):
+            elif abs(fa.radius - fb.radius) > max(_RADIUS_TOL * max(1.0, abs(fa.radius), abs(fb.radius)),
+                                                  self.model.tolerance.length if self.model.tolerance else 0.0):
+                # radii that differ by less than TOLER/'s length are equal
                 self.diags.error(msg.RADIUS_MISMATCH, s.span, f1=f"{fa.name} OF {fa.body}",
                                  r1=A.format_number(fa.radius), f2=f"{fb.name} OF {fb.body}",
                                  r2=A.format_number(fb.radius))

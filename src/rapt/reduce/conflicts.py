@@ -21,14 +21,16 @@ from rapt.reduce.state import Conflict
 _MAX_FILTER = 24   # larger sets are reported as found
 
 
-def emit(conflict: Conflict, diags: Diagnostics, sources: list[Source] | None = None) -> None:
+def emit(conflict: Conflict, diags: Diagnostics, sources: list[Source] | None = None, hint: str = "") -> None:
+    """Report `conflict` naming its statements (`sources`, a minimal set where found);
+    `hint` is appended (a registry Text formatted, or nothing)."""
     stated = sorted({(s.line, s.column, s.text): s for s in (sources or list(conflict.sources)) if s.line}.values(),
                     key=lambda s: (s.line, s.column))
     lines = ", ".join(str(s.line) for s in stated)
     span = Span.at(stated[0].line, stated[0].column) if stated else None
     notes = tuple((msg.INVOLVED.format(statement=s.text), Span.at(s.line, s.column)) for s in stated[1:])
     diags.report(Severity.ERROR, msg.INCONSISTENT, span, notes=notes, what=conflict.message,
-                 size=violation_text(conflict.linear, conflict.angular), lines=lines)
+                 size=violation_text(conflict.linear, conflict.angular), lines=lines, hint=hint)
 
 
 def _as_statements(model: Model, sources: tuple[Source, ...]) -> tuple[set[int], list[Source]]:

@@ -64,6 +64,8 @@ class SolveOptions:
         the whole solve, the groups drawing from it in order, so a run is repeatable.
     max_branches: the most combinations of branches numbered (nearest first).
     iterations: the caps of the Levenberg-Marquardt runs (`IterationCaps`).
+    tolerance: mm within which relations are accepted, solved as a best fit
+        (`--tolerance`; overrides TOLER/'s length); None: TOLER/'s, or rounding error.
     """
 
     max_cycle: int = 4
@@ -74,6 +76,7 @@ class SolveOptions:
     seed: int = 12345
     max_branches: int = 64
     iterations: IterationCaps = field(default_factory=IterationCaps)
+    tolerance: float | None = None
 
     def __post_init__(self) -> None:
         # the fields the command line never sets, checked here; the others are checked

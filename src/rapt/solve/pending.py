@@ -5,8 +5,6 @@
   the relation as one without offset, and give a wrong answer. Solving stops with one
   `amount-unsupported` error at the first use in the source. Known amounts
   (`G = AMOUNT/ 12.5`) are numbers in the model and are solved as such.
-- TOLER/: read and checked, not applied yet: a `toler-not-applied` warning, and the
-  program is solved as without it (to rounding error).
 
 >>> from rapt.diagnostics import Diagnostics
 >>> from rapt.pipeline import check_source
@@ -33,6 +31,4 @@ def unsupported(model: Model, diags: Diagnostics) -> bool:
         use, text = min(uses, key=lambda u: u[0].span)   # spans order as (line, column, ...)
         diags.error(msg.AMOUNT_UNSUPPORTED, use.span, statement=text, name=use.amount)
         return True
-    if model.tolerance is not None:
-        diags.warning(msg.TOLER_NOT_APPLIED, model.tolerance.span)
     return False

@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
 from rapt.solve.numeric.system import Matrix, System
-from rapt.solve.numeric.tolerances import ACCEPT_TOL, DENSE_MAX
+from rapt.solve.numeric.tolerances import ACCEPT_TOL, DENSE_MAX, accept_tol
 
 
 @dataclass(frozen=True, eq=False)
@@ -36,8 +36,9 @@ class Fit:
 
     @property
     def ok(self) -> bool:
-        """Whether the fit is a solution (every residual below `ACCEPT_TOL`)."""
-        return self.error <= ACCEPT_TOL
+        """Whether the fit is a solution (every residual below `ACCEPT_TOL`, or the task's
+        tolerance: `tolerances.accepting`)."""
+        return self.error <= accept_tol()
 
 
 def solve_normal(A: Matrix, g: np.ndarray, lam: float) -> np.ndarray:

@@ -25,7 +25,8 @@ from rapt.solve.numeric.tolerances import SAME_BRANCH
 from rapt.solve.numeric.conflicts import report_conflict
 from rapt.solve.numeric.grouping import build_groups
 from rapt.solve.numeric.nullspace import null_basis, root_freedom
-from rapt.solve.numeric.tolerances import FIXED_TOL
+from rapt.solve.numeric.tolerances import ACCEPT_TOL, FIXED_TOL, accept_tol, accepting
+from rapt.solve.task_tolerance import TaskTolerance
 from rapt.solve.options import SolveOptions
 from rapt.solve.result import Method, Placement, SituationResult, Solution
 from rapt.solve.solver import Residue, model_scale
@@ -35,11 +36,12 @@ ENUMERATED_ROOTS = 4      # groups of at most this many roots are enumerated com
 
 
 def solve_residue(model: Model, net: Network, red: Reduction, solution: Solution, residue: Residue,
-                  diags: Diagnostics, options: SolveOptions) -> Solution:
+                  diags: Diagnostics, options: SolveOptions, tolerance: TaskTolerance | None = None) -> Solution:
     """Solve what the symbolic stage left (`residue.nodes`) and return the Solution with
     the numeric bodies placed, their freedom and the branch `options.branch`; a conflict
     or a bad branch is an error in `diags` (the symbolic `solution` is then returned)."""
-    with single_threaded():
+    L = max(1.0, model_scale(model))
+    with single_threaded(), accepting(tolerance.accept(L) if tolerance is not None else ACCEPT_TOL):
         return _solve_residue(model, net, red, solution, residue, diags, options)
 
 
@@ -76,7 +78,7 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
         current.update(g.system.poses(best.roots, False))
 
     # statements among settled bodies only: the symbolic placement must already satisfy them
-    bad = [t for t in grouping.fixed_terms if _term_size(t, current, L) > FIXED_TOL]
+    bad = [t for t in grouping.fixed_terms if _term_size(t, current, L) > max(FIXED_TOL, accept_tol())]
     if failed or bad:
         for g, _ in failed:
             bad.extend(lin.term for lin in g.system.lins)

@@ -6,6 +6,10 @@ every threshold below is dimensionless (rad, or mm / L).
 """
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
+
 ACCEPT_TOL = 1e-10        # a fit is a solution when every scaled residual is below this
 FIXED_TOL = 1e-7          # statements among settled bodies: the symbolic stage's own check
 RANK_RTOL = 1e-8          # singular values below this (relative to the largest) span the null space
@@ -13,3 +17,23 @@ BLOCK_TOL = 1e-6          # a root's share of the null space: singular values ab
 SAME_BRANCH = 1e-6        # two solutions closer than this (mm / L, rad) on every instance are one
 DENSE_MAX = 400           # columns up to which the system is dense and its normal equations
 #                           are solved densely; above it, a sparse Jacobian and sparse LU
+
+
+# the acceptance of the solve under way: ACCEPT_TOL, or wider within the task's tolerance
+# (TOLER/, --tolerance: a best fit whose residuals are within it is a solution)
+_ACCEPT: ContextVar[float] = ContextVar("accept", default=ACCEPT_TOL)
+
+
+def accept_tol() -> float:
+    """The scaled residual below which a fit is a solution in the solve under way."""
+    return _ACCEPT.get()
+
+
+@contextmanager
+def accepting(tol: float) -> Iterator[None]:
+    """Accept fits up to `tol` (scaled units; never tighter than ACCEPT_TOL) inside."""
+    token = _ACCEPT.set(max(ACCEPT_TOL, tol))
+    try:
+        yield
+    finally:
+        _ACCEPT.reset(token)
