@@ -143,7 +143,7 @@ def _solve(args: argparse.Namespace, source: str, out: TextIO, err: TextIO) -> i
     # --explain BODY names a body of the program: known only once it is checked (the
     # pipeline could refuse it before solving; here it is refused after, before output)
     if args.explain not in (None, "*", "") and solved.model is not None \
-            and args.explain.upper() not in solved.model.bodies:
+            and args.explain.upper() not in solved.model.bodies and args.explain.upper() not in solved.model.amounts:
         diags.error(msg.EXPLAIN_UNKNOWN, None, name=args.explain.upper(),
                     hint=did_you_mean(args.explain, solved.model.bodies))
     text = render_solution(solved, args.format, explain=args.explain)

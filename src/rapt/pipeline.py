@@ -20,7 +20,9 @@ from rapt.reduce.conflicts import emit, minimal_sources
 from rapt.reduce.engine import reduce_network
 from rapt.solve.actions import action_amounts
 from rapt.solve.options import SolveOptions
-from rapt.solve.pending import unsupported
+from rapt.solve.coupled import (NumericAmount, reduction_probe, report_amount_conflict, report_numeric_amount,
+                                solve_amounts, substituted,
+                               uses_unknown_amounts, with_amounts, with_free_motions)
 from rapt.solve.batch_check import batched_violations
 from rapt.solve.task_tolerance import TaskTolerance, accepting_hint, best_fit, report_misfit, task_tolerance
 from rapt.solve.solver import model_scale, report_residue, solve_symbolic, describe_numeric_freedom
@@ -76,8 +78,6 @@ def _check_source(source: str, filename: str, keep_tree: bool) -> Checked:
 def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None = None) -> Solution | None:
     """From a checked model to every body's pose in every situation, and every robot's joints."""
     options = options or SolveOptions()
-    if unsupported(model, diags):
-        return None
     if not model.robots:
         return _solve_bodies(model, diags, options)
     from rapt.robot.stage import explain_option, robot_stage
@@ -96,7 +96,43 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
 
 
 def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> Solution | None:
-    """Every body's pose in every situation, and the amounts of the actions."""
+    """Every body's pose in every situation, the amounts of the actions, and the unknown
+    amounts (rapt.solve.coupled: each solved over the symbolic rules, then the positions
+    at their values)."""
+    if not uses_unknown_amounts(model):
+        return _solve_positions(model, diags, options)
+    scale = model_scale(model)
+    within = task_tolerance(model, options.tolerance, scale)
+    tol = DEFAULT_TOL.scaled(scale) if within is None else within.algebra(scale)
+    try:
+        amounts, left, demands = solve_amounts(model, reduction_probe(options.max_cycle, tol, scale), scale, 0.0)
+    except NumericAmount as e:
+        report_numeric_amount(model, e.lines, diags)
+        return None
+    if left > 0.0 and demands:
+        report_amount_conflict(model, amounts, left, demands, diags)
+        return None
+    values = {name: a.value for name, a in amounts.items()}
+    # at the value the statements fix, one of them is implied by the others and W: not
+    # redundant, it is what fixed W
+    fixing = {line for a in amounts.values() for line in a.fixed_by}
+    inner = Diagnostics(source=diags.source, filename=diags.filename)
+    solution = _solve_positions(substituted(model, values), inner, options)
+    diags.items.extend(d for d in inner.items
+                       if not (d.code is msg.REDUNDANT.code and d.span is not None and d.span.line in fixing))
+    if solution is None:
+        return None
+    step = max(1.0, scale) / 10.0
+    for a in amounts.values():
+        if a.dof:
+            moved = _solve_positions(substituted(model, {**values, a.name: a.value + step}), Diagnostics(), options)
+            if moved is not None:
+                solution = with_free_motions(solution, moved, a, step)
+    return with_amounts(solution, model, amounts)
+
+
+def _solve_positions(model: Model, diags: Diagnostics, options: SolveOptions) -> Solution | None:
+    """Every body's pose in every situation, and the amounts of the actions (no unknown amounts)."""
     scale = model_scale(model)
     within = task_tolerance(model, options.tolerance, scale)
     tol = DEFAULT_TOL.scaled(scale) if within is None else within.algebra(scale)

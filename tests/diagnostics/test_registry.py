@@ -92,7 +92,7 @@ def test_hints_are_searched_within_a_budget() -> None:
 
 def test_the_solving_messages_read_as_documented() -> None:
     conflict = msg.CANNOT_BE_RELATED.format(a="BASE in S0", b="PLATE in S0")
-    assert msg.INCONSISTENT.format(what=conflict, size="1 mm", lines="16, 17") == (
+    assert msg.INCONSISTENT.format(what=conflict, size="1 mm", lines="16, 17", hint="") == (
         "these relations cannot all hold: BASE in S0 and PLATE in S0 cannot be related as stated; "
         "violated by 1 mm (statements on lines 16, 17)")
     assert msg.CANNOT_SATISFY_ITSELF.format(node="A in S1") == "A in S1 cannot satisfy its own relation"

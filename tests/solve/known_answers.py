@@ -80,6 +80,32 @@ KNOWN_ANSWERS: dict[str, dict[str, Any]] = {
                  "end in LOWER's left plane moved -10 along -x: x = 10. Lifted 10*SHIM = 15 "
                  "along its top's normal (+z).",
     },
+    "examples/gripper_jaws.rapt": {
+        "exit": 0,
+        "dof": {(0, "GRIPPER"): 0, (0, "JAW1"): 0, (0, "JAW2"): 0, (0, "BLOCK"): 1},
+        "poses": {(0, "GRIPPER"): I, (0, "JAW1"): _t(15.0, 0.0, 0.0), (0, "JAW2"): _t(-15.0, 0.0, 0.0)},
+        "origins": {(0, "BLOCK"): [0.0, 0.0, 0.0]},
+        "conflict_lines": [],
+        "notes": "The jaws' backs lie W and -W along x from the middle plane; the block, 30 "
+                 "wide, touches both inner faces: 2W = 30, W = 15, the block centred at x = 0 "
+                 "on the floor (z = 0), free to slide along y (its origin's y is the reference "
+                 "0, as it is placed nearest the identity).",
+    },
+    "examples/rack_and_pinion.rapt": {
+        "exit": 0,
+        "dof": {**_all(range(3), "BASE", 0), **_all(range(3), "RACK", 0), **_all(range(3), "PINION", 0)},
+        "poses": {**_all(range(3), "BASE", I), (0, "RACK"): I, (1, "RACK"): _t(20.0, 0.0, 0.0),
+                  (2, "RACK"): _t(20.0, 0.0, 0.0), (0, "PINION"): _t(50.0, 40.0, 0.0),
+                  (1, "PINION"): _t(50.0, 40.0, 0.0),
+                  (2, "PINION"): [[0.766044443118978, 0.6427876096865394, 0.0, 50.0],
+                                  [-0.6427876096865394, 0.766044443118978, 0.0, 40.0],
+                                  [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]},
+        "conflict_lines": [],
+        "notes": "The rack starts against START (x = 0) and moves W along x; the pinion, its "
+                 "mark along ZERO, turns 2*W degrees about its bore's axis (0, 0, -1); in "
+                 "TURNED the rack's front (x = 100 + W) is against STOP (x = 120): W = 20, the "
+                 "pinion turned 40 degrees (clockwise seen from +z).",
+    },
     "examples/tube_rack.rapt": {
         "exit": 0,
         "dof": {(0, "RACK"): 0, **{(0, f"TUBE{k}"): 1 for k in range(1, 6)}},
@@ -527,6 +553,17 @@ KNOWN_ANSWERS: dict[str, dict[str, Any]] = {
         "conflict_lines": [11, 12, 13],
         "notes": "Both bodies FIXed to the world and to each other with a 10 mm offset; any "
                  "two of the three statements hold together. Violation 10 mm.",
+    },
+    "tests/data/tasks/amount_conflict.rapt": {
+        "exit": 1,
+        "dof": {},
+        "poses": {},
+        "codes": ["amount-conflict"],
+        "conflict_lines": [33, 34, 35, 36, 37, 38, 40, 42, 44, 46],
+        "notes": "The rack against HALF (x = 115) after moving W wants W = 15 (with its start, "
+                 "33-35, and the move, 40); the pinion turned 2*W parallel to FORTY (40 degrees) "
+                 "wants W = 20 (with its hinge and zero mark, 36-38, and the twist, 44): no value "
+                 "of W satisfies both. Each demand names the statements of its own conflict.",
     },
     "tests/data/tasks/inconsistent_pin_spacing.rapt": {
         "exit": 1,

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from rapt.cli import main
+from rapt.solve.coupled import substituted
 from rapt.pipeline import solve_source
 from tests.solve.known_answers import KNOWN_ANSWERS
 from tests.support import oracle
@@ -49,7 +50,10 @@ def test_known_answer(path):
     sol = solved.solution
     assert sol is not None and sol.complete, sol.residue if sol else None
     poses = {(b, s.index): p.pose for s in sol.situations for b, p in s.bodies.items()}
-    oracle.assert_all_hold(solved.model, poses, tol=1e-9)
+    model = solved.model
+    if sol.amounts:   # the unknown amounts at their solved values: one more unknown each, held by the oracle
+        model = substituted(model, {name: a.value for name, a in sol.amounts.items()})
+    oracle.assert_all_hold(model, poses, tol=1e-9)
     for (sit, body), dof in want["dof"].items():
         assert sol.dof(body, sit) == dof, (sit, body, sol.dof(body, sit), sol.placement(body, sit).freedom)
     for (sit, body), pose in want.get("poses", {}).items():

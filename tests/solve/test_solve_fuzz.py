@@ -11,6 +11,7 @@ import pytest
 from rapt.pipeline import solve_source
 from rapt.solve.result import Method
 from tests.support import oracle
+from tests.support.solved import solved_model
 
 ROOT = Path(__file__).resolve().parents[2]
 FILES = sorted((ROOT / "examples").glob("*.rapt")) + sorted((ROOT / "tests" / "data" / "tasks").glob("*.rapt"))
@@ -49,4 +50,4 @@ def test_mutated_programs_solve_or_diagnose(seed):
         settled = all(p.method is not Method.UNRESOLVED for s in sol.situations for p in s.bodies.values())
         if sol.complete and settled:
             poses = {(b, s.index): p.pose for s in sol.situations for b, p in s.bodies.items()}
-            oracle.assert_all_hold(solved.model, poses, tol=1e-8)
+            oracle.assert_all_hold(solved_model(solved), poses, tol=1e-8)

@@ -1,6 +1,6 @@
 """Solving the version 2 statements that need no coupled solving: known amounts, OFFSET with
 a known distance, several parts in one GRASP, COPY/; and the honest stops: a use of an
-unknown amount (`amount-unsupported`); a consistent program within a TOLER/ as before.
+unknown amounts nothing fixes (free); a consistent program within a TOLER/ as before.
 Every solution is held to the independent oracle (tests/support/oracle.py)."""
 from __future__ import annotations
 
@@ -12,16 +12,21 @@ import numpy as np
 from rapt.cli import main
 from rapt.pipeline import check_source, solve_source
 from rapt.solve.result import Solution
+from rapt.solve.coupled import substituted
 from tests.support import oracle
 from tests.support.solved import solution_poses
 
 
 def solved(source: str) -> tuple[Solution, object]:
+    """Solved, every statement holding at the solved amounts, and every DOF the Jacobian's
+    with each unknown amount one more unknown."""
     s = solve_source(source, "p.rapt")
     assert not s.diagnostics.has_errors, [d.message for d in s.diagnostics]
     assert s.solution is not None and s.model is not None
-    oracle.assert_all_hold(s.model, solution_poses(s.solution), tol=1e-9)
-    jac = oracle.dof_by_jacobian(s.model, solution_poses(s.solution))
+    values = {name: a.value for name, a in s.solution.amounts.items()}
+    model = substituted(s.model, values)
+    oracle.assert_all_hold(model, solution_poses(s.solution), tol=1e-9)
+    jac = oracle.dof_by_jacobian(model, solution_poses(s.solution), shifted=oracle.amount_shifts(s.model, values))
     for key, d in jac.items():
         assert s.solution.dof(*key) == d, key
     return s.solution, s
@@ -116,22 +121,16 @@ def test_offsets_between_faces_with_known_amounts() -> None:
     np.testing.assert_allclose(sol.pose("P2", 2)[:3, :3], [[0, 1, 0], [-1, 0, 0], [0, 0, 1]], atol=1e-12)
 
 
-def test_an_unknown_amount_stops_solving_with_one_diagnostic_at_its_first_use(tmp_path: Path) -> None:
+def test_unknown_amounts_nothing_fixes_are_free_and_counted_once() -> None:
+    # (tests/solve/test_amounts.py: amounts the statements fix, and their conflicts)
     source = ("W = AMOUNT/\nV = AMOUNT/\n" + RACK + "P2 = COPY/ PLATE\n"
               "MOVE / P2, PARLEL, BOT OF P2, 3\nAGAINST / BOT OF P2, TOP OF BASE, OFFSET, 2*V - 1\n"
               "MOVE / P2, PARLEL, BOT OF P2, W\n")
-    assert not check_source(source).diagnostics.items   # it checks clean: only solving is not there yet
-    s = solve_source(source, "p.rapt")
-    assert s.solution is None
-    (d,) = s.diagnostics.items
-    assert d.code.value == "amount-unsupported" and d.span is not None and (d.span.line, d.span.column) == (20, 43)
-    assert "unknown amount V" in d.message and "not supported yet" in d.message
-    path = tmp_path / "w.rapt"
-    path.write_text(source)
-    out, err = io.StringIO(), io.StringIO()
-    assert main(["solve", str(path)], stdout=out, stderr=err) == 1
-    assert out.getvalue() == "" and err.getvalue().count("[amount-unsupported]") == 1
-    assert "Traceback" not in err.getvalue()
+    sol, _ = solved(source)
+    assert {n: (a.dof, a.uses) for n, a in sol.amounts.items()} == {"W": (1, (21,)), "V": (1, (20,))}
+    # P2 in S1: on the plane 2V - 1 above the top (3 dof), and V moves it off: one more
+    f = sol.placement("P2", 1).freedom
+    assert f.dof == 4 and "V" in f.amounts
     # an unknown amount declared but not used is no obstacle
     solved("W = AMOUNT/\n" + RACK)
 

@@ -33,6 +33,8 @@ computation lengths are divided by a length scale L of the model, but reports ar
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
@@ -380,11 +382,16 @@ def assert_all_hold(model: Model, poses: Poses, tol: float = 1e-9) -> None:
         raise AssertionError("\n".join(lines))
 
 
-def _jac(model: Model, poses: Poses, merge_stays: bool, raw: bool = False):
+def _jac(model: Model, poses: Poses, merge_stays: bool, raw: bool = False,
+         shifted: Sequence[tuple[Model, float]] = ()):
+    """The Jacobian of every block's residuals w.r.t. the instances' twists (see `jacobian`);
+    `shifted`: per unknown amount, the model with it moved by delta, and delta: one more
+    column each (the residuals' derivative along the amount, by a forward difference)."""
     _check_poses(model, poses)
     nsit = n_situations(model)
     insts = [(b, s) for s in range(nsit) for b in model.bodies]
     blocks = _blocks(model)
+    moved_blocks = [_blocks(m) for m, _ in shifted]
     # variable groups: an identity link at a point where P_k == P_(k+1) just says xi_k == xi_(k+1)
     group = {inst: i for i, inst in enumerate(insts)}
     if merge_stays:
@@ -404,21 +411,28 @@ def _jac(model: Model, poses: Poses, merge_stays: bool, raw: bool = False):
         roots = sorted({find(i) for i in range(len(insts))})
         ridx = {r: j for j, r in enumerate(roots)}
         group = {inst: ridx[find(i)] for i, inst in enumerate(insts)}
-        blocks = [b for b in blocks if not (b.stay and group[b.instances[0]] == group[b.instances[1]])]
+        keep = [i for i, b in enumerate(blocks) if not (b.stay and group[b.instances[0]] == group[b.instances[1]])]
+        blocks = [blocks[i] for i in keep]
+        moved_blocks = [[mb[i] for i in keep] for mb in moved_blocks]
     ngroups = max(group.values()) + 1 if group else 0
     L = length_scale(model)
     gens = _generators(L)
     h = 1e-30
     rows: list[np.ndarray] = []
     labels: list[str] = []
-    for blk in blocks:
+    namount = len(shifted)
+    for bi, blk in enumerate(blocks):
         P0 = [_get(poses, i).astype(complex) for i in blk.instances]
         pieces = blk.fn(P0)
         if not pieces:
             continue
         scale = np.concatenate([np.full(np.size(v), 1.0 / L if (u == "L" and not raw) else 1.0)
                                 for u, v in pieces])
-        Jb = np.zeros((scale.size, 6 * ngroups))
+        Jb = np.zeros((scale.size, 6 * ngroups + namount))
+        base = np.concatenate([np.asarray(v).reshape(-1) for _, v in pieces]).real
+        for a, ((_, delta), mb) in enumerate(zip(shifted, moved_blocks)):
+            there = np.concatenate([np.asarray(v).reshape(-1) for _, v in mb[bi].fn(P0)]).real
+            Jb[:, 6 * ngroups + a] = (there - base) / delta * scale
         for slot, inst in enumerate(blk.instances):
             c0 = 6 * group[inst]
             for j, G in enumerate(gens):
@@ -428,7 +442,7 @@ def _jac(model: Model, poses: Poses, merge_stays: bool, raw: bool = False):
                 Jb[:, c0 + j] += vals.imag / h * scale
         rows.append(Jb)
         labels.extend([blk.label] * scale.size)
-    J = np.vstack(rows) if rows else np.zeros((0, 6 * ngroups))
+    J = np.vstack(rows) if rows else np.zeros((0, 6 * ngroups + namount))
     return J, insts, group, ngroups, labels
 
 
@@ -447,7 +461,7 @@ def jacobian(model: Model, poses: Poses, raw: bool = False
 
 
 def dof_by_jacobian(model: Model, poses: Poses, rank_rtol: float = 1e-7,
-                    block_tol: float = 1e-6) -> dict[Instance, int]:
+                    block_tol: float = 1e-6, shifted: Sequence[tuple[Model, float]] = ()) -> dict[Instance, int]:
     """Degrees of freedom of each body instance relative to the world, the others free.
 
     The null space of the Jacobian of all residuals (SVD, relative rank tolerance rank_rtol),
@@ -455,9 +469,12 @@ def dof_by_jacobian(model: Model, poses: Poses, rank_rtol: float = 1e-7,
     values above block_tol). Identity links between equal poses are eliminated exactly
     (xi_k = xi_(k+1)) and the rest is split into connected components, for speed.
     Meaningful at a regular point (the generator avoids singular configurations); redundant
-    conditions are harmless.
+    conditions are harmless. With `shifted` (unknown amounts: `amount_shifts`), each amount
+    is one more unknown column, and the whole system is one component.
     """
-    J, insts, group, n, _ = _jac(model, poses, merge_stays=True)
+    J, insts, group, n, _ = _jac(model, poses, merge_stays=True, shifted=shifted)
+    if shifted:
+        return _dof_one_component(J, insts, group, n, rank_rtol, block_tol)
     parent = list(range(n))
 
     def find(i: int) -> int:
@@ -500,3 +517,26 @@ def dof_by_jacobian(model: Model, poses: Poses, rank_rtol: float = 1e-7,
             sb = np.linalg.svd(blockN, compute_uv=False)
             gdof[i] = int(np.sum(sb > block_tol))
     return {inst: gdof[group[inst]] for inst in insts}
+
+
+def _dof_one_component(J: np.ndarray, insts: list[Instance], group: dict[Instance, int], n: int,
+                       rank_rtol: float, block_tol: float) -> dict[Instance, int]:
+    """Per instance the rank of its rows of the null space of all of J (amount columns last)."""
+    if J.shape[0] < J.shape[1]:
+        J = np.vstack([J, np.zeros((J.shape[1] - J.shape[0], J.shape[1]))])
+    _, s, Vt = np.linalg.svd(J)
+    rank = int(np.sum(s > rank_rtol * s[0])) if s.size and s[0] > 0 else 0
+    N = Vt[rank:].T
+    gdof = {}
+    for i in range(n):
+        blockN = N[6 * i:6 * i + 6, :]
+        gdof[i] = int(np.sum(np.linalg.svd(blockN, compute_uv=False) > block_tol)) if blockN.size else 0
+    return {inst: gdof[group[inst]] for inst in insts}
+
+
+def amount_shifts(model: Model, values: dict[str, float], delta: float = 1e-3) -> list[tuple[Model, float]]:
+    """For `dof_by_jacobian(..., shifted=)`: per unknown amount, the model with every use
+    evaluated at its value + delta (the others at theirs), and delta."""
+    from rapt.solve.coupled import substituted
+
+    return [(substituted(model, {**values, name: values[name] + delta}), delta) for name in values]

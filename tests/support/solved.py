@@ -12,6 +12,17 @@ def solution_poses(solution):  # type: ignore[no-untyped-def]
     return {(b, s.index): p.pose for s in solution.situations for b, p in s.bodies.items()}
 
 
+def solved_model(solved):  # type: ignore[no-untyped-def]
+    """The checked model with the unknown amounts at their solved values (the statements
+    the oracle holds the poses to)."""
+    from rapt.solve.coupled import substituted
+
+    sol = solved.solution
+    if sol is None or not sol.amounts:
+        return solved.model
+    return substituted(solved.model, {name: a.value for name, a in sol.amounts.items()})
+
+
 def assert_task_solved(task, *, complete: bool, symbolic_only: bool = False,  # type: ignore[no-untyped-def]
                        residual_tol: float | None = None):
     """No error; complete (if asked), every body placed symbolically (if asked); every

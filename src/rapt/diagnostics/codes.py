@@ -91,6 +91,7 @@ class Code(Enum):
     UNRESOLVED = "unresolved"
     NOT_CONVERGED = "not-converged"
     MULTIPLE_SOLUTIONS = "multiple-solutions"
+    AMOUNT_CONFLICT = "amount-conflict"
     AMOUNT_UNSUPPORTED = "amount-unsupported"
     # --- the command line -------------------------------------------------------------
     BAD_BRANCH = "bad-branch"
@@ -356,9 +357,14 @@ RESIDUE_AFTER_SYMBOLIC = Text("line {line}: {statement} does not hold after the 
 RESIDUE_NOT_A_COSET = Text("line {line}: {statement} is not a coset relation (needs the numeric back end)")
 UNRESOLVED_AFTER_SYMBOLIC = Message("{statement} does not hold after the symbolic stage (off by {size}); not solved",
                                     C.UNRESOLVED)
-AMOUNT_UNSUPPORTED = Message("{statement} uses the unknown amount {name}, and solving for unknown amounts is not "
-                             "supported yet (it comes in a later version): give {name} a value "
-                             "({name} = AMOUNT/ value) or write a number", C.AMOUNT_UNSUPPORTED)
+AMOUNT_CONFLICT = Message("no value of {names} satisfies every statement that uses it: {wants} (the best leaves "
+                          "a violation of {size})", C.AMOUNT_CONFLICT)
+AMOUNT_NUMERIC = Message("{names} cannot be solved for here: the statements that decide it are solved by the "
+                         "numeric back end (lines {lines}), where an amount is not an unknown yet; give it a "
+                         "value (NAME = AMOUNT/ value)", C.AMOUNT_UNSUPPORTED)
+AMOUNT_DEMAND = Text("{name} is {value} by lines {lines}")
+AMOUNT_DEMAND_MORE = Text("{value} by lines {lines}")
+AMOUNT_NO_DEMAND = Text("no value makes the conflict vanish")
 UNRESOLVED_NOT_A_COSET = Message("{statement} is not a coset relation; left to the numeric back end, not solved",
                                  C.UNRESOLVED)
 

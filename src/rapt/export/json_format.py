@@ -53,9 +53,9 @@ def _after_situations(solved: "Solved") -> dict[str, Any]:
     """The keys that follow "situations", in their order: every one present in every output,
     empty (or 0, null, false) where there is nothing to say, errors included.
 
-    "amounts": a known amount is its value, dof 0; a solved program uses no unknown amount
-    (rapt.solve.pending stops it), so an unknown one is determined by nothing: dof 1 and
-    the representative value 0."""
+    "amounts": a known amount is its value, dof 0; an unknown one used by statements as
+    solved (rapt.solve.coupled: its value, dof 0 where the statements fix it, 1 where it is
+    free); one no statement uses is determined by nothing: dof 1, the representative 0."""
     sol = solved.solution if not solved.diagnostics.has_errors else None
     return {
         "diagnostics": [d.to_json() for d in solved.diagnostics.sorted()],
@@ -68,7 +68,8 @@ def _after_situations(solved: "Solved") -> dict[str, Any]:
             {"line": a.line, "kind": a.kind, "body": a.body, "amount": a.amount, "unit": a.unit}
             for a in sol.actions],
         "amounts": {} if sol is None or solved.model is None else {
-            name: {"value": 0.0 if a.value is None else a.value, "dof": 0 if a.value is not None else 1}
+            name: ({"value": sol.amounts[name].value, "dof": sol.amounts[name].dof} if name in sol.amounts else
+                   {"value": 0.0 if a.value is None else a.value, "dof": 0 if a.value is not None else 1})
             for name, a in solved.model.amounts.items()},
         "robots": {} if sol is None else robots_dict(sol),
     }

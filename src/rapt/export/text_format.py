@@ -89,6 +89,16 @@ def to_text(solved: "Solved", *, explain: str | None = None) -> str:
             how = "" if a.given else "  (solved)"
             lines.append(f"  line {a.line:<4} {a.text:<{width}}  {_num(a.amount)} {a.unit}{how}")
         lines.append("")
+    if sol.amounts:
+        lines.append("amounts")
+        width = max(len(name) for name in sol.amounts)
+        for am in sol.amounts.values():
+            if am.dof:
+                lines.append(f"  {am.name:<{width}}  free (dof 1): nothing fixes it; shown at {_num(am.value)} {am.unit}")
+            else:
+                lines.append(f"  {am.name:<{width}}  {_num(am.value)} {am.unit}  (solved; fixed by lines "
+                             f"{', '.join(str(x) for x in am.fixed_by) or '?'})")
+        lines.append("")
     if sol.branches > 1:
         count = f"{sol.branches}" if sol.branches_complete else f"at least {sol.branches}"
         lines.append(f"{count} discrete solutions; showing branch {sol.branch} (pick another with --branch K)")
@@ -97,7 +107,19 @@ def to_text(solved: "Solved", *, explain: str | None = None) -> str:
     if sol.residue:
         lines.append("not solved (residue):")
         lines.extend(f"  {r}" for r in sol.residue)
-    if explain is not None:
+    amount = None if explain is None else sol.amounts.get(explain.upper())
+    if amount is not None and solved.model is not None:
+        statements = {r.span.line: r.text for r in solved.model.relations}
+        statements.update((a.span.line, a.text) for a in solved.model.actions)
+        lines.append("derivations:")
+        if amount.dof:
+            lines.append(f"  {amount.name}: free; no statement fixes it (shown at {_num(amount.value)} {amount.unit})")
+        else:
+            lines.append(f"  {amount.name} = {_num(amount.value)} {amount.unit}: the one value at which these "
+                         f"statements hold together")
+            lines.extend(f"    line {line}: {statements.get(line, '?')}" for line in amount.fixed_by)
+        lines.append(f"  its uses: lines {', '.join(str(x) for x in amount.uses)}")
+    elif explain is not None:
         lines.append("derivations:")
         for (body, sit), steps in sorted(sol.explanations.items(), key=lambda kv: (kv[0][1], kv[0][0])):
             lines.append(f"  {body} in situation {sit}:")

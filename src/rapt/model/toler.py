@@ -2,7 +2,7 @@
 
 One per program (`duplicate-toler`; a TOLER/ that did not parse counts as the first),
 before the first relation (`toler-late`), each number > 0 (`bad-tolerance`). Solving
-does not apply it yet (rapt.solve.pending says so).
+applies it (rapt.solve.task_tolerance).
 
 >>> from rapt.diagnostics import Diagnostics
 >>> from rapt.syntax import ast as A

@@ -109,6 +109,20 @@ class RobotJoints:
     steps: tuple[RobotStep, ...]
 
 
+@dataclass(frozen=True)
+class SolvedAmount:
+    """An unknown amount as solved: `value` (mm or degrees, as its uses read it), `dof` (0
+    fixed, 1 free), `fixed_by` the lines of the statements that fix it, `uses` the lines of
+    its uses, `unit` of its first use."""
+
+    name: str
+    value: float
+    dof: int
+    fixed_by: tuple[int, ...]
+    uses: tuple[int, ...]
+    unit: str
+
+
 @dataclass
 class Solution:
     situations: list[SituationResult]
@@ -121,6 +135,7 @@ class Solution:
     branches_complete: bool = False
     actions: list["ActionAmount"] = field(default_factory=list)   # the amount of every action, in order
     robots: dict[str, RobotJoints] = field(default_factory=dict)  # by robot name (the robot stage)
+    amounts: dict[str, SolvedAmount] = field(default_factory=dict)  # the unknown amounts, solved
 
     def placement(self, body: str, situation: int | str) -> Placement:
         """The placement of `body` (a name, any case) in `situation` (an index, or a

@@ -1,0 +1,139 @@
+"""Unknown amounts (`W = AMOUNT/`) solved with the positions: the gripper's jaws that close
+equal and opposite, a rack and its pinion, a free amount, a conflict between two uses.
+Every solution is held to the oracle with the amounts at their values, and every DOF to
+the Jacobian with each amount one more unknown."""
+from __future__ import annotations
+
+import io
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from rapt import solve_source
+from rapt.cli import main
+from rapt.solve.coupled import substituted
+from tests.support import oracle
+from tests.support.solved import solution_poses
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _solved(path: Path | str, source: str | None = None):  # type: ignore[no-untyped-def]
+    text = source if source is not None else Path(path).read_text()
+    s = solve_source(text, str(path))
+    assert not s.diagnostics.has_errors, [d.message for d in s.diagnostics]
+    sol = s.solution
+    assert sol is not None and s.model is not None
+    values = {n: a.value for n, a in sol.amounts.items()}
+    poses = solution_poses(sol)
+    oracle.assert_all_hold(substituted(s.model, values), poses, tol=1e-9)
+    jac = oracle.dof_by_jacobian(substituted(s.model, values), poses, shifted=oracle.amount_shifts(s.model, values))
+    assert {k: sol.dof(*k) for k in jac} == jac
+    return s
+
+
+def test_the_gripper_jaws_close_equal_and_opposite_on_the_block_and_centre_it() -> None:
+    s = _solved(ROOT / "examples" / "gripper_jaws.rapt")
+    sol = s.solution
+    w = sol.amounts["W"]
+    assert (w.value, w.dof) == (15.0, 0)                       # half the block's 30 mm
+    np.testing.assert_allclose(sol.pose("JAW1", 0)[:3, 3], (15, 0, 0), atol=1e-9)
+    np.testing.assert_allclose(sol.pose("JAW2", 0)[:3, 3], (-15, 0, 0), atol=1e-9)
+    assert abs(sol.pose("BLOCK", 0)[0, 3]) < 1e-9                # centred
+    assert (sol.dof("JAW1", 0), sol.dof("JAW2", 0), sol.dof("BLOCK", 0)) == (0, 0, 1)
+    assert {p.method.value for p in sol.situations[0].bodies.values()} == {"symbolic"}
+    # the contacts that fixed W are not called redundant
+    assert not [d for d in s.diagnostics if d.code.value == "redundant"]
+
+
+def test_the_pinion_turns_twice_the_rack_s_travel_in_degrees() -> None:
+    s = _solved(ROOT / "examples" / "rack_and_pinion.rapt")
+    sol = s.solution
+    assert (sol.amounts["W"].value, sol.amounts["W"].dof) == (20.0, 0)
+    np.testing.assert_allclose(sol.pose("RACK", 1)[:3, 3], (20, 0, 0), atol=1e-9)
+    R = sol.pose("PINION", 2)[:3, :3]
+    assert math.isclose(math.degrees(math.acos((np.trace(R) - 1) / 2)), 40.0, abs_tol=1e-9)
+    assert [(a.amount, a.unit, a.given) for a in sol.actions if a.amount is not None] == [(20.0, "mm", False),
+                                                                                         (40.0, "deg", False)]
+    out, err = io.StringIO(), io.StringIO()
+    assert main(["solve", str(ROOT / "examples" / "rack_and_pinion.rapt"), "--format", "json"], stdout=out,
+                stderr=err) == 0
+    assert json.loads(out.getvalue())["amounts"] == {"W": {"value": 20.0, "dof": 0}}
+    out = io.StringIO()
+    assert main(["solve", str(ROOT / "examples" / "rack_and_pinion.rapt"), "--explain", "w"], stdout=out,
+                stderr=io.StringIO()) == 0
+    assert "W = 20 mm: the one value at which these statements hold together" in out.getvalue()
+    assert "line 50: AGAINST / FRONT OF RACK, STOP OF BASE" in out.getvalue()
+
+
+def test_jaws_with_nothing_between_them_share_one_free_motion() -> None:
+    src = (ROOT / "examples" / "gripper_jaws.rapt").read_text()
+    i = src.index("BLOCK = BODY/")
+    src = src[:i] + src[src.index("TERBOD", i) + 7:]
+    src = "\n".join(ln for ln in src.splitlines() if "BLOCK" not in ln) + "\n"
+    s = _solved("free.rapt", src)
+    sol = s.solution
+    assert (sol.amounts["W"].dof, sol.dof("JAW1", 0), sol.dof("JAW2", 0)) == (1, 1, 1)
+    f1, f2 = sol.placement("JAW1", 0).freedom, sol.placement("JAW2", 0).freedom
+    assert f1.shared_with == ("JAW2",) and f2.shared_with == ("JAW1",) and f1.amounts == ("W",)
+    assert f1.describe() == "W free: JAW1 and JAW2 move together"
+    # equal and opposite: the jaws' motions per unit of W
+    np.testing.assert_allclose(f1.twists[-1][:3], (1, 0, 0), atol=1e-9)
+    np.testing.assert_allclose(f2.twists[-1][:3], (-1, 0, 0), atol=1e-9)
+
+
+def test_two_uses_that_want_different_values_are_an_amount_conflict_naming_both() -> None:
+    path = ROOT / "tests" / "data" / "tasks" / "amount_conflict.rapt"
+    s = solve_source(path.read_text(), str(path))
+    (err,) = s.diagnostics.errors
+    assert err.code.value == "amount-conflict"
+    assert "W is 15 by lines 33, 34, 35, 40, 42 and 20 by lines 36, 37, 38, 40, 44, 46" in err.message
+    assert {sp.line for _, sp in err.notes if sp is not None} >= {42, 46}
+
+
+def test_a_conflict_no_amount_touches_is_the_ordinary_one() -> None:
+    src = (ROOT / "examples" / "rack_and_pinion.rapt").read_text().replace(
+        "SITU/ MOVED\n", "SITU/ MOVED\nAGAINST / BACK OF RACK, START OF BASE\n")
+    s = solve_source(src, "r.rapt")
+    assert [d.code.value for d in s.diagnostics.errors] == ["inconsistent"]
+
+
+def _with_unknown_amount(source: str) -> tuple[str, float] | None:
+    """The generated program with its first action's number replaced by an unknown W."""
+    import re
+
+    m = re.search(r"^((?:MOVE / \w+, PARLEL, \w+ OF \w+|TWIST / \w+, \w+ OF \w+), )(-?[0-9.eE+-]+)$", source, re.M)
+    if m is None:
+        return None
+    return "W = AMOUNT/\n" + source[:m.start(2)] + "W" + source[m.end(2):], float(m.group(2))
+
+
+def test_random_tasks_with_an_action_s_amount_unknown_solve_to_the_amount_they_were_built_with() -> None:
+    """Built from known positions with a known move or turn; the amount made unknown: the
+    solution holds (oracle at the solved W), its DOF are the Jacobian's with W one more
+    unknown, and where the statements fix W it is the amount the task was built with."""
+    from tests.support.generator import generate
+
+    tried = fixed = stopped = 0
+    for seed in range(40):
+        task = generate(seed, 6, family="tree", situations=3, with_actions=True)
+        made = _with_unknown_amount(task.source)
+        if made is None:
+            continue
+        source, built = made
+        tried += 1
+        first = solve_source(source, f"random-{seed}.rapt")
+        codes = [d.code.value for d in first.diagnostics.errors]
+        if codes == ["amount-unsupported"]:
+            # its positions need the numeric back end: an honest stop, never a wrong W
+            assert "solved by the numeric back end" in first.diagnostics.errors[0].message
+            stopped += 1
+            continue
+        s = _solved(f"random-{seed}.rapt", source)
+        w = s.solution.amounts["W"]
+        if w.dof == 0:
+            fixed += 1
+            assert math.isclose(w.value, built, rel_tol=1e-9, abs_tol=1e-7), (seed, w.value, built)
+    assert tried >= 15 and fixed >= 1 and stopped < tried, (tried, fixed, stopped)
