@@ -18,7 +18,8 @@ from rapt.model import Model
 from rapt.network.provenance import Source
 from rapt.reduce.state import Conflict
 
-_MAX_FILTER = 24   # larger sets are reported as found
+_PLAIN_FILTER = 24    # up to this many relations, deletion one at a time (the reference)
+_MAX_FILTER = 4000    # up to this many, deletion by halving chunks; larger sets are reported as found
 
 
 def emit(conflict: Conflict, diags: Diagnostics, sources: list[Source] | None = None, hint: str = "") -> None:
@@ -60,11 +61,44 @@ def minimal_sources(model: Model, conflict: Conflict, conflicts_in: Callable[[Mo
 
     if not conflicts_in(sub(rels)):
         return list(conflict.sources)
-    needed = set(rels)
-    for i in sorted(rels):
-        trial = needed - {i}
-        if trial and conflicts_in(sub(trial)):
-            needed = trial
+
+    def conflicts(keep: list[int]) -> bool:
+        return bool(keep) and conflicts_in(sub(set(keep)))
+
+    needed = deletion_filter(sorted(rels), conflicts) if len(rels) <= _PLAIN_FILTER else \
+        chunked_filter(sorted(rels), conflicts)
     out = [Source("relation", model.relations[i].span.line, model.relations[i].span.column, model.relations[i].text)
            for i in sorted(needed)]
     return out + actions
+
+
+def deletion_filter(items: list[int], conflicts: Callable[[list[int]], bool]) -> list[int]:
+    """A minimal conflicting subset of `items` (which conflict): each item in turn is
+    dropped where the rest still conflicts. The plain rule; len(items) trials."""
+    needed = list(items)
+    for i in items:
+        trial = [j for j in needed if j != i]
+        if conflicts(trial):
+            needed = trial
+    return needed
+
+
+def chunked_filter(items: list[int], conflicts: Callable[[list[int]], bool]) -> list[int]:
+    """deletion_filter by halving chunks: a chunk whose removal keeps the conflict goes at
+    once, a needed one is split until its needed items are found. The same minimality (no
+    item of the result can go), in about k log(n / k) trials for k needed of n items; the
+    set may differ from deletion_filter's where several minimal sets exist."""
+    needed: list[int] = []
+    work = list(items)
+    size = max(1, len(work) // 2)
+    while work:
+        chunk, rest = work[:size], work[size:]
+        if conflicts(needed + rest):
+            work = rest                        # nothing in the chunk is needed
+        elif size == 1:
+            needed.append(chunk[0])
+            work = rest
+            size = max(1, len(work) // 2)
+        else:
+            size = max(1, size // 2)
+    return sorted(needed)
