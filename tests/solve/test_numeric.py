@@ -326,3 +326,12 @@ def test_single_threaded_blas_is_restored_afterwards():
             assert [getter() for _, getter in pools] == [1] * len(pools)
         assert [getter() for _, getter in pools] == [1] * len(pools)
     assert [getter() for _, getter in pools] == before
+
+
+def test_explain_of_a_numeric_body_names_the_statements_that_placed_it() -> None:
+    path = ROOT / "examples" / "cylinder_on_table.rapt"
+    sol = _solve(path, explain="ROLLER").solution
+    (steps,) = [v for k, v in sol.explanations.items() if k == ("ROLLER", 0)]
+    assert "placed by the numeric back end" in steps[0]
+    assert steps[1:] == ["  line 23: AGAINST / BARREL OF ROLLER, TOP OF BENCH"]
+    assert not any("reference pose" in s for s in steps)

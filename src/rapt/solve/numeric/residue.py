@@ -131,6 +131,9 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
             per_root = [np.zeros((0, 6))] * len(g.roots)
         for key, (c, _) in g.system.inst.items():
             freedom[key] = per_root[c]
+    if options.explain is not None:
+        solution = replace(solution, explanations={**solution.explanations,
+                                                   **_explained(groups, poses, options.explain)})
     return _rebuild(solution, poses, freedom, settled, count, pick, L, complete)
 
 
@@ -155,6 +158,20 @@ def _merge(result: GroupResult, group: Group, found: Enumeration) -> None:
         poses = group.system.poses(f.roots, False)
         if all(_distance(poses, b.poses, group.keys, L) > SAME_BRANCH for b in result.branches):
             result.branches.append(Branch(f, poses))
+
+
+def _explained(groups: list[Group], poses: dict[Key, np.ndarray], explain: str) -> dict[Key, list[str]]:
+    """For `--explain`: each numerically placed body instance (all, or `explain`'s), with the
+    statements of its group, the system that placed it."""
+    out: dict[Key, list[str]] = {}
+    for g in groups:
+        statements = sorted({(lin.term.line, lin.term.text) for lin in g.system.lins})
+        for key in g.keys:
+            if key in poses and (explain == "*" or key[0] == explain.upper()):
+                out[key] = [f"{key[0]} in situation {key[1]} is placed by the numeric back end, solving these "
+                            f"statements of its group together (least squares on the poses):",
+                            *(f"  line {line}: {text}" for line, text in statements)]
+    return out
 
 
 def _term_size(t: Term, poses: dict[Key, np.ndarray], L: float) -> float:
