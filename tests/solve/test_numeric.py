@@ -335,3 +335,25 @@ def test_explain_of_a_numeric_body_names_the_statements_that_placed_it() -> None
     assert "placed by the numeric back end" in steps[0]
     assert steps[1:] == ["  line 23: AGAINST / BARREL OF ROLLER, TOP OF BENCH"]
     assert not any("reference pose" in s for s in steps)
+
+
+_ROLLER = ("BENCH = BODY/\n  TOP = FACE/ 0, 0, 0,  0, 0, 1\n  WALL1 = FACE/ 0, -25, 0, 0, 1, 0\n"
+           "  WALL2 = FACE/ 0, 25, 0, 0, -1, 0\nTERBOD\nROLLER = BODY/\n  BARREL = SHAFT/ 0, 0, 0,  0, 0, 1, 25\n"
+           "TERBOD\nFIX / BENCH\nAGAINST / BARREL OF ROLLER, TOP OF BENCH\n")
+
+
+def _redundant(source: str) -> list[int]:
+    s = solve_source(source, "r.rapt")
+    assert not s.diagnostics.has_errors, [d.message for d in s.diagnostics]
+    return [d.span.line for d in s.diagnostics.warnings if d.code.value == "redundant"]  # type: ignore[union-attr]
+
+
+def test_redundancy_is_found_at_a_numeric_solution_too() -> None:
+    # the same face/shaft statement twice: the later is redundant
+    assert _redundant(_ROLLER + "AGAINST / BARREL OF ROLLER, TOP OF BENCH\n") == [11]
+    # a roller between walls exactly its diameter apart: the second wall is implied
+    walls = _ROLLER + "AGAINST / BARREL OF ROLLER, WALL1 OF BENCH\nAGAINST / BARREL OF ROLLER, WALL2 OF BENCH\n"
+    assert _redundant(walls) == [12]
+    assert solve_source(walls, "r.rapt").solution.dof("ROLLER", 0) == 2   # type: ignore[union-attr]
+    # nothing redundant: one wall
+    assert _redundant(_ROLLER + "AGAINST / BARREL OF ROLLER, WALL1 OF BENCH\n") == []

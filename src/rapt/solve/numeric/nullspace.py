@@ -55,3 +55,39 @@ def isolated(J: Matrix, nroots: int, L: float) -> bool:
     """Whether no root can move at the point where J was taken (first order)."""
     N = null_basis(J)
     return all(root_freedom(N, i, L).shape[0] == 0 for i in range(nroots))
+
+
+REDUNDANCY_MAX_COLS = 120   # groups of at most 20 roots are checked for redundant statements
+
+
+def _rank(J: np.ndarray) -> int:
+    if J.size == 0:
+        return 0
+    s = np.linalg.svd(J, compute_uv=False)
+    return int(np.sum(s > RANK_RTOL * max(1.0, float(s[0]))))
+
+
+def redundant_rows(J: Matrix, blocks: list[slice]) -> list[int]:
+    """The statements (row blocks of J, in source order) whose rows add no rank at the
+    solution: each implied, to first order, by the others kept. Taken from the last to the
+    first, each found redundant is set aside before the next is judged, so of two equal
+    statements the later is the redundant one, as the symbolic rules say. [] for a group
+    too large to check (`REDUNDANCY_MAX_COLS`).
+
+    >>> J = np.array([[1.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    >>> redundant_rows(J, [slice(0, 1), slice(1, 2), slice(2, 3)])
+    [1]
+    """
+    Jd = J if isinstance(J, np.ndarray) else J.toarray()
+    if Jd.shape[1] == 0 or Jd.shape[1] > REDUNDANCY_MAX_COLS:
+        return []
+    keep = np.ones(Jd.shape[0], dtype=bool)
+    full = _rank(Jd)
+    out: list[int] = []
+    for i in range(len(blocks) - 1, -1, -1):
+        trial = keep.copy()
+        trial[blocks[i]] = False
+        if _rank(Jd[trial]) == full:
+            keep = trial
+            out.append(i)
+    return sorted(out)

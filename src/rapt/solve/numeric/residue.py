@@ -7,7 +7,7 @@ from dataclasses import replace
 import numpy as np
 
 from rapt.algebra import transforms as tf
-from rapt.diagnostics import Diagnostics
+from rapt.diagnostics import Diagnostics, Span
 from rapt.diagnostics import codes as msg
 from rapt.model import Model
 from rapt.network.graph import Network
@@ -24,7 +24,8 @@ from rapt.solve.numeric.grouping import Group
 from rapt.solve.numeric.tolerances import SAME_BRANCH
 from rapt.solve.numeric.conflicts import report_conflict
 from rapt.solve.numeric.grouping import build_groups
-from rapt.solve.numeric.nullspace import null_basis, root_freedom
+from rapt.solve.numeric.nullspace import null_basis, redundant_rows, root_freedom
+from rapt.solve.numeric.system import Matrix
 from rapt.solve.numeric.tolerances import ACCEPT_TOL, FIXED_TOL, accept_tol, accepting
 from rapt.solve.task_tolerance import TaskTolerance
 from rapt.solve.options import SolveOptions
@@ -125,6 +126,7 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
             bodies = sorted({k[0] for k in g.keys})
             diags.warning(msg.SINGULAR, None, bodies=", ".join(bodies), are="is" if len(bodies) == 1 else "are")
         if g.system.ncols and not br.singular:
+            _warn_redundant(g, br.fit.J, diags)
             N = null_basis(br.fit.J)
             per_root = [root_freedom(N, c, L) for c in range(len(g.roots))]
         else:
@@ -172,6 +174,22 @@ def _explained(groups: list[Group], poses: dict[Key, np.ndarray], explain: str) 
                             f"statements of its group together (least squares on the poses):",
                             *(f"  line {line}: {text}" for line, text in statements)]
     return out
+
+
+def _warn_redundant(g: Group, J: Matrix, diags: Diagnostics) -> None:
+    """`redundant` for the group's statements whose rows add no rank at its solution (once
+    per statement: the symbolic rules may have said it already)."""
+    lins = g.system.lins
+    blocks, r0 = [], 0
+    for lin in lins:
+        blocks.append(slice(r0, r0 + lin.length_rows.size))
+        r0 += lin.length_rows.size
+    said = {(d.span.line, d.span.column) for d in diags.warnings if d.code is msg.REDUNDANT.code and d.span}
+    for i in redundant_rows(J, blocks):
+        t = lins[i].term
+        if t.what == "relation" and (t.line, t.column) not in said:
+            said.add((t.line, t.column))
+            diags.warning(msg.REDUNDANT, Span.at(t.line, t.column), statement=t.text)
 
 
 def _term_size(t: Term, poses: dict[Key, np.ndarray], L: float) -> float:
