@@ -71,3 +71,13 @@ def test_four_bar_plain_walk_gives_the_same_freedoms():
     for n, fr in plain.items():
         assert (fr.dof, fr.description) == (fast[n].dof, fast[n].description)
         assert fr.twists.shape == fast[n].twists.shape and (fr.twists == fast[n].twists).all()
+
+
+def test_the_four_bar_says_its_bodies_move_together_and_only_instantaneously_so():
+    sol = solve_source(_four_bar_with_a_tail()).solution
+    assert sol is not None
+    a = sol.placement("A", 0).freedom
+    assert a.instantaneous and set(a.shared_with) >= {"B", "C"}
+    assert a.describe().startswith("1 dof, coupled with B, C") and "instantaneously" in a.describe()
+    # the ground is not part of it
+    assert sol.placement("G", 0).freedom.shared_with == ()

@@ -202,7 +202,8 @@ def _motion_words(m: Motion) -> str:
     if m.kind is MotionKind.TRANSLATION:
         return f"translation along {fmt_vec(m.axis)}"
     assert m.point is not None
-    line = f"the line through {fmt_vec(m.point)} along {fmt_vec(m.axis)}"
+    # a point's components are mm: below rounding of 1 mm (or of the point's size) they are 0
+    line = f"the line through {fmt_vec(m.point, 1.0)} along {fmt_vec(m.axis)}"
     if m.kind is MotionKind.ROTATION:
         return f"rotation about {line}"
     return f"screw motion about {line}, pitch {m.pitch:.6g} mm/rad"

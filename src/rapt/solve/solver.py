@@ -174,11 +174,19 @@ def describe_numeric_freedom(solution: Solution) -> Solution:
         bodies = {}
         for name, p in s.bodies.items():
             if p.method is Method.NUMERIC:
-                p = replace(p, freedom=freedom_of_twists(p.twists, p.pose[:3, 3]))
+                f = p.freedom
+                g = freedom_of_twists(p.twists, p.pose[:3, 3], instantaneous=f.instantaneous,
+                                      shared_with=f.shared_with)
+                if f.shared_with and g.dof:
+                    # a closed loop: the motion is one with the others', its axes those of now
+                    others = ", ".join(f.shared_with[:-1]) + " and " + f.shared_with[-1] \
+                        if len(f.shared_with) > 1 else f.shared_with[0]
+                    g = replace(g, description=f"{g.dof} dof, coupled with {others}; at this position, "
+                                               f"instantaneously: {g.description}")
+                p = replace(p, freedom=g)
             bodies[name] = p
         situations.append(SituationResult(s.index, s.name, bodies))
-    return Solution(situations, solution.residue, solution.explanations, solution.branches, solution.branch,
-                    solution.branches_complete)
+    return replace(solution, situations=situations)
 
 
 def report_residue(solution: Solution, residue: Residue, model: Model, diags: Diagnostics) -> None:

@@ -91,3 +91,31 @@ def redundant_rows(J: Matrix, blocks: list[slice]) -> list[int]:
             keep = trial
             out.append(i)
     return sorted(out)
+
+
+COUPLING_MAX_ROOTS = 20      # groups of at most this many roots say which roots move together
+
+
+def coupled_roots(N: np.ndarray, nroots: int) -> list[set[int]]:
+    """Per root, the other roots its motion is tied to: c and d are coupled when their
+    motions together span less than each alone (rank [N_c; N_d] < rank N_c + rank N_d: some
+    motion of one moves the other). Empty sets for a group too large to check.
+
+    >>> N = np.zeros((18, 2)); N[0, 0] = N[6, 0] = 1.0; N[12, 1] = 1.0   # 0 and 1 together, 2 alone
+    >>> coupled_roots(N, 3)
+    [{1}, {0}, set()]
+    """
+    out: list[set[int]] = [set() for _ in range(nroots)]
+    if nroots > COUPLING_MAX_ROOTS or N.size == 0:
+        return out
+
+    def rank(M: np.ndarray) -> int:
+        return int(np.sum(np.linalg.svd(M, compute_uv=False) > BLOCK_TOL)) if M.size else 0
+
+    ranks = [rank(N[6 * c:6 * c + 6]) for c in range(nroots)]
+    for c in range(nroots):
+        for d in range(c + 1, nroots):
+            if ranks[c] and ranks[d] and rank(np.vstack([N[6 * c:6 * c + 6], N[6 * d:6 * d + 6]])) < ranks[c] + ranks[d]:
+                out[c].add(d)
+                out[d].add(c)
+    return out

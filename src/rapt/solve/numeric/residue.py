@@ -24,7 +24,7 @@ from rapt.solve.numeric.grouping import Group
 from rapt.solve.numeric.tolerances import SAME_BRANCH
 from rapt.solve.numeric.conflicts import report_conflict
 from rapt.solve.numeric.grouping import build_groups
-from rapt.solve.numeric.nullspace import null_basis, redundant_rows, root_freedom
+from rapt.solve.numeric.nullspace import coupled_roots, null_basis, redundant_rows, root_freedom
 from rapt.solve.numeric.system import Matrix
 from rapt.solve.numeric.tolerances import ACCEPT_TOL, FIXED_TOL, accept_tol, accepting
 from rapt.solve.task_tolerance import TaskTolerance
@@ -117,6 +117,7 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
 
     poses: dict[Key, np.ndarray] = {}
     freedom: dict[Key, np.ndarray] = {}
+    shared: dict[Key, tuple[str, ...]] = {}     # the bodies each one's motion is tied to
     settled: set[Key] = set()
     for i, g in enumerate(groups):
         settled |= g.settled
@@ -129,6 +130,12 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
             _warn_redundant(g, br.fit.J, diags)
             N = null_basis(br.fit.J)
             per_root = [root_freedom(N, c, L) for c in range(len(g.roots))]
+            ties = coupled_roots(N, len(g.roots))
+            names = {c: sorted({k[0] for k, (cc, _) in g.system.inst.items() if cc == c}) for c in range(len(g.roots))}
+            for key, (c, _) in g.system.inst.items():
+                others = sorted({n for d in ties[c] for n in names[d]} - {key[0]})
+                if others:
+                    shared[key] = tuple(others)
         else:
             per_root = [np.zeros((0, 6))] * len(g.roots)
         for key, (c, _) in g.system.inst.items():
@@ -136,7 +143,7 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
     if options.explain is not None:
         solution = replace(solution, explanations={**solution.explanations,
                                                    **_explained(groups, poses, options.explain)})
-    return _rebuild(solution, poses, freedom, settled, count, pick, L, complete)
+    return _rebuild(solution, poses, freedom, settled, count, pick, L, complete, shared)
 
 
 def _enumerate(group: Group, net: Network, solution: Solution, rng: np.random.Generator) -> Enumeration | None:
@@ -198,7 +205,8 @@ def _term_size(t: Term, poses: dict[Key, np.ndarray], L: float) -> float:
 
 
 def _rebuild(solution: Solution, poses: dict[Key, np.ndarray], freedom: dict[Key, np.ndarray],
-             settled: set[Key], nbranches: int, branch: int, L: float, complete: bool) -> Solution:
+             settled: set[Key], nbranches: int, branch: int, L: float, complete: bool,
+             shared: dict[Key, tuple[str, ...]]) -> Solution:
     """The Solution with the numeric poses and freedom written in. A promoted body whose
     symbolic pose stands keeps its placement (and method), with the freedom updated."""
     situations = []
@@ -209,12 +217,14 @@ def _rebuild(solution: Solution, poses: dict[Key, np.ndarray], freedom: dict[Key
             if key in poses:
                 basis = freedom[key]
                 dof = int(basis.shape[0])
+                tied = shared.get(key, ())
+                made = freedom_of_twists(basis, instantaneous=bool(tied), shared_with=tied)
                 if key in settled:
                     lin, ang = tf.distance(p.pose, poses[key])
                     if lin <= 1e-10 * L and ang <= 1e-10:
-                        bodies[name] = p if dof == p.dof else replace(p, freedom=freedom_of_twists(basis))
+                        bodies[name] = p if dof == p.dof and not tied else replace(p, freedom=made)
                         continue
-                bodies[name] = replace(p, pose=poses[key], method=Method.NUMERIC, freedom=freedom_of_twists(basis))
+                bodies[name] = replace(p, pose=poses[key], method=Method.NUMERIC, freedom=made)
             elif p.method is Method.UNRESOLVED:
                 bodies[name] = replace(p, method=Method.SYMBOLIC)
             else:
