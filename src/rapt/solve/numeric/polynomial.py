@@ -45,9 +45,14 @@ class Placing:
 
 
 def _plane(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors completing the unit `u` to a right-handed frame (any pair for a
+    `u` that is not a direction: a subgroup whose direction is not defined)."""
     e = np.array([1.0, 0.0, 0.0]) if abs(u[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
     a = np.cross(u, e)
-    a /= np.linalg.norm(a)
+    n = float(np.linalg.norm(a))
+    if not n > 1e-12:
+        return np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    a /= n
     return a, np.cross(u, a)
 
 
