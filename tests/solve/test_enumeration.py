@@ -125,3 +125,29 @@ def test_the_toggle_triangle_is_rigid_singular_and_one_branch() -> None:
 def test_independent_triangles_multiply_their_counts() -> None:
     sol = _solve(linkage(TRIANGLE, copies=4)).solution
     assert sol.branches == 16 and sol.branches_complete
+
+
+def test_the_fast_rows_are_the_plain_ones(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The homotopy's hot loop (matrix products) against its reference (einsum, as
+    written): every row and derivative equal to rounding along the triangle's paths, and
+    the same branches."""
+    from rapt.solve.numeric import enumerate as E
+
+    seen: list[float] = []
+    fast_rows = E.rows
+
+    def both(form, x, coef):  # type: ignore[no-untyped-def]
+        r, J = fast_rows(form, x, coef)
+        r0, J0 = E.rows_plain(form, x, coef)
+        seen.append(max(float(np.max(np.abs(r - r0), initial=0.0)), float(np.max(np.abs(J - J0), initial=0.0))))
+        return r, J
+
+    monkeypatch.setattr(E, "rows", both)
+    fast = _solve(linkage(TRIANGLE)).solution
+    assert seen and max(seen) < 1e-9
+    monkeypatch.setattr(E, "rows", E.rows_plain)
+    monkeypatch.setattr(E, "_poses_and_derivatives", E.poses_and_derivatives_plain)
+    plain = _solve(linkage(TRIANGLE)).solution
+    assert fast.branches == plain.branches == 2
+    for b in ("A", "B"):
+        np.testing.assert_allclose(fast.pose(b, 0), plain.pose(b, 0), atol=1e-9)

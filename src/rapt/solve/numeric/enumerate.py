@@ -77,10 +77,11 @@ def _member_coefficients(form: Formulation) -> list[tuple[np.ndarray, np.ndarray
     return out
 
 
-def _poses_and_derivatives(form: Formulation, x: np.ndarray,
+def poses_and_derivatives_plain(form: Formulation, x: np.ndarray,
                            coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]]
                            ) -> tuple[np.ndarray, np.ndarray]:
-    """Poses (p, nroots, 4, 4) and their derivatives (p, nroots, 4, 4, n) at x (p, n)."""
+    """Poses (p, nroots, 4, 4) and their derivatives (p, nroots, 4, 4, n) at x (p, n), as
+    written (einsum): the reference of `_poses_and_derivatives`."""
     p, n = x.shape
     nr = len(form.placings)
     P = np.zeros((p, nr, 4, 4), dtype=complex)
@@ -104,10 +105,11 @@ def _poses_and_derivatives(form: Formulation, x: np.ndarray,
     return P, D
 
 
-def rows(form: Formulation, x: np.ndarray, coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]]
-         ) -> tuple[np.ndarray, np.ndarray]:
-    """Every statement row (p, m) and its derivative (p, m, n) at x (p, n)."""
-    P, D = _poses_and_derivatives(form, x, coef)
+def rows_plain(form: Formulation, x: np.ndarray, coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]]
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Every statement row (p, m) and its derivative (p, m, n) at x (p, n), as written
+    (einsum): the reference of `rows`."""
+    P, D = poses_and_derivatives_plain(form, x, coef)
     out: list[np.ndarray] = []
     jac: list[np.ndarray] = []
     for f in form.forms:
@@ -119,6 +121,56 @@ def rows(form: Formulation, x: np.ndarray, coef: list[tuple[np.ndarray, np.ndarr
         HX = np.einsum("mij,pj->pmi", f.H, X)
         out.append(f.c[None, :] + X @ f.g.T + np.einsum("pi,pmi->pm", X, HX))
         jac.append(np.einsum("pmi,pin->pmn", f.g[None, :, :] + 2.0 * HX, dX))
+    return np.concatenate(out, axis=1), np.concatenate(jac, axis=1)
+
+
+def _poses_and_derivatives(form: Formulation, x: np.ndarray,
+                           coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]]
+                           ) -> tuple[np.ndarray, np.ndarray]:
+    """poses_and_derivatives_plain by matrix products (the homotopy's hot loop; the same
+    values to rounding, tested)."""
+    p, n = x.shape
+    nr = len(form.placings)
+    P = np.zeros((p, nr, 4, 4), dtype=complex)
+    D = np.zeros((p, nr, 4, 4, n), dtype=complex)
+    for pl, (A0, A1, Q, sl) in zip(form.placings, coef):
+        y = x[:, sl]
+        k = y.shape[1]
+        Qy = np.tensordot(y, Q, axes=([1], [1]))                       # (p, j, 4, 4)
+        M = A0 + np.tensordot(y, A1, axes=([1], [0])) + np.matmul(y[:, None, :], Qy.reshape(p, k, 16)).reshape(p, 4, 4)
+        dM = np.zeros((p, 4, 4, n), dtype=complex)
+        dM[..., sl] = np.moveaxis(A1[None] + 2.0 * Qy, 1, -1)
+        if pl.parent >= 0:
+            Pp, Dp = P[:, pl.parent], D[:, pl.parent]
+            P[:, pl.col] = Pp @ M
+            D[:, pl.col] = (np.swapaxes(np.matmul(np.swapaxes(Dp, 2, 3), M[:, None]), 2, 3)
+                            + np.matmul(Pp, dM.reshape(p, 4, 4 * n)).reshape(p, 4, 4, n))
+        elif pl.parent_pose is not None:
+            P[:, pl.col] = pl.parent_pose @ M
+            D[:, pl.col] = np.matmul(pl.parent_pose, dM.reshape(p, 4, 4 * n)).reshape(p, 4, 4, n)
+        else:
+            P[:, pl.col] = M
+            D[:, pl.col] = dM
+    return P, D
+
+
+def rows(form: Formulation, x: np.ndarray, coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]]
+         ) -> tuple[np.ndarray, np.ndarray]:
+    """Every statement row (p, m) and its derivative (p, m, n) at x (p, n): rows_plain by
+    matrix products (the same values to rounding, tested)."""
+    P, D = _poses_and_derivatives(form, x, coef)
+    p, n = x.shape
+    out: list[np.ndarray] = []
+    jac: list[np.ndarray] = []
+    for f in form.forms:
+        Xs = [(P[:, c] @ T)[:, :3, :].reshape(p, 12) for c, T in zip(f.cols, f.n2r)]
+        dXs = [np.swapaxes(np.matmul(np.swapaxes(D[:, c, :3], 2, 3), T), 2, 3).reshape(p, 12, n)
+               for c, T in zip(f.cols, f.n2r)]
+        X = np.concatenate(Xs, axis=1)
+        dX = np.concatenate(dXs, axis=1)
+        HX = np.tensordot(X, f.H, axes=([1], [2]))                     # (p, m, i)
+        out.append(f.c[None, :] + X @ f.g.T + np.matmul(HX, X[:, :, None])[..., 0])
+        jac.append(np.matmul(f.g[None, :, :] + 2.0 * HX, dX))
     return np.concatenate(out, axis=1), np.concatenate(jac, axis=1)
 
 
