@@ -8,13 +8,15 @@ from __future__ import annotations
 from array import array
 from typing import Any
 
+import math
+
 import numpy as np
 
 from rapt.model import Model, RelationKind
 from rapt.model.grasps import grasp_periods, moved_together
 from rapt.relations import ACTIONS, FIX_BODY_VARIANT, RELATIONS, Variant
 from rapt.relations.rigid import frames_residual
-from rapt.solve.check import Poses, Violation, statement_terms
+from rapt.solve.check import Key, Poses, Violation, statement_terms
 
 RK = RelationKind
 _EYE = np.eye(4)
@@ -149,3 +151,23 @@ def batched_violations(model: Model, poses: Poses, scale: float, tol: float = 1e
         if res.size and float(np.max(np.abs(res))) > lim:
             out.append(Violation(t.line, t.text, float(np.max(np.abs(res))), tuple(sorted({k[0] for k in t.keys})), t.keys))
     return out
+
+
+def relation_misfit(model: Model, index: int, poses: dict[Key, np.ndarray]) -> tuple[float, float]:
+    """(mm, rad) by which relation `index` misses at `poses` (angular rows: the sine)."""
+    r = model.relations[index]
+    if r.a is None or r.b is None:
+        return 0.0, 0.0
+    fa = r.a.resolved or model.bodies[r.a.body].features[r.a.feature]
+    fb = r.b.resolved or model.bodies[r.b.body].features[r.b.feature]
+    variant = RELATIONS[r.kind].variant(fa.kind, fb.kind)
+    if variant.swapped(fa.kind, fb.kind):
+        fa, fb = fb, fa
+    Wa = (poses[(fa.body, r.situation)] @ fa.feature2body)[None]
+    Wb = (poses[(fb.body, r.situation)] @ fb.feature2body)[None]
+    p = np.array([variant.params(fa, fb, r.offset)], dtype=float).reshape(1, -1)
+    res = np.abs(variant.residual(Wa, Wb, p)[0])
+    rows = np.array(variant.length_rows, dtype=bool)
+    lin = float(np.max(res[rows])) if rows.any() else 0.0
+    ang = float(np.max(res[~rows])) if (~rows).any() else 0.0
+    return lin, math.asin(min(1.0, ang))

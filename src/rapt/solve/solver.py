@@ -11,7 +11,8 @@ from rapt.diagnostics import codes as msg
 from rapt.model import Model
 from rapt.network.graph import WORLD, Network
 from rapt.reduce import Reduction
-from rapt.solve.batch_check import batched_violations
+from rapt.solve.batch_check import batched_violations, relation_misfit
+from rapt.diagnostics.figures import violation_text
 from rapt.solve.check import Violation
 from rapt.network.blocks import biconnected_blocks
 from rapt.solve.blocks import residue_nodes
@@ -129,10 +130,13 @@ def solve_symbolic(
         situations.append(SituationResult(sit.index, sit.name, bodies))
     solution = Solution(situations, branches_complete=not numeric_nodes and not _cycles_left(net))
     non_coset_lines = {model.relations[i].span.line for i in residue.non_coset}
+    relation_at = {r.span.line: i for i, r in enumerate(model.relations)} if bad else {}
     for v in bad:
         if v.line in non_coset_lines:
             continue  # said below, once
-        solution.residue.append(msg.RESIDUE_AFTER_SYMBOLIC.format(line=v.line, statement=v.text, size=f"{v.size:.3g}"))
+        i = relation_at.get(v.line)
+        size = violation_text(*relation_misfit(model, i, poses)) if i is not None else f"{v.size:.3g}"
+        solution.residue.append(msg.RESIDUE_AFTER_SYMBOLIC.format(line=v.line, statement=v.text, size=size))
     for i in residue.non_coset:
         r = model.relations[i]
         solution.residue.append(msg.RESIDUE_NOT_A_COSET.format(line=r.span.line, statement=r.text))

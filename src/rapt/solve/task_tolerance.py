@@ -25,7 +25,7 @@ from rapt.diagnostics import Diagnostics, Severity, Span
 from rapt.diagnostics import codes as msg
 from rapt.diagnostics.figures import violation_text
 from rapt.model import Model
-from rapt.relations import RELATIONS
+from rapt.solve.batch_check import relation_misfit
 from rapt.solve.check import Key
 
 __all__ = ["TaskTolerance", "task_tolerance", "report_misfit", "accepting_hint"]
@@ -61,26 +61,6 @@ def task_tolerance(model: Model, override_mm: float | None, scale: float) -> Tas
     return TaskTolerance(length, angle)
 
 
-def _misfit(model: Model, index: int, poses: dict[Key, np.ndarray]) -> tuple[float, float]:
-    """(mm, rad) by which relation `index` misses at `poses` (angular rows: the sine)."""
-    r = model.relations[index]
-    if r.a is None or r.b is None:
-        return 0.0, 0.0
-    fa = r.a.resolved or model.bodies[r.a.body].features[r.a.feature]
-    fb = r.b.resolved or model.bodies[r.b.body].features[r.b.feature]
-    variant = RELATIONS[r.kind].variant(fa.kind, fb.kind)
-    if variant.swapped(fa.kind, fb.kind):
-        fa, fb = fb, fa
-    Wa = (poses[(fa.body, r.situation)] @ fa.feature2body)[None]
-    Wb = (poses[(fb.body, r.situation)] @ fb.feature2body)[None]
-    p = np.array([variant.params(fa, fb, r.offset)], dtype=float).reshape(1, -1)
-    res = np.abs(variant.residual(Wa, Wb, p)[0])
-    rows = np.array(variant.length_rows, dtype=bool)
-    lin = float(np.max(res[rows])) if rows.any() else 0.0
-    ang = float(np.max(res[~rows])) if (~rows).any() else 0.0
-    return lin, math.asin(min(1.0, ang))
-
-
 def report_misfit(model: Model, poses: dict[Key, np.ndarray], lines: list[int], scale: float,
                   diags: Diagnostics) -> None:
     """The `misfit` warning: the relations on `lines` (those the final check found violated
@@ -92,7 +72,7 @@ def report_misfit(model: Model, poses: dict[Key, np.ndarray], lines: list[int], 
         i = by_line.get(line)
         if i is None:
             continue
-        lin, ang = _misfit(model, i, poses)
+        lin, ang = relation_misfit(model, i, poses)
         lin, ang = (lin if lin > _SHOWN * scale else 0.0), (ang if ang > _SHOWN else 0.0)
         if not (lin or ang):
             continue
