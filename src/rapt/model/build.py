@@ -133,9 +133,7 @@ class ModelBuilder:
         for decl, unique in self.waiting_bodies:
             self.add_body(decl, unique)
         self.copies.finish(self.diags)
-        for body in self.bodies.values():
-            if body.copy_of is not None and self.top_names.get(body.copy_of, ("",))[0] == "robot":
-                self.diags.error(msg.COPY_ROBOT, body.span, name=body.name, robot=body.copy_of)
+        robots.no_copies_of_robots(self)
         for s in self.waiting:
             self.statement(s)
         robots.finish_tools(self, self.tool_statements)

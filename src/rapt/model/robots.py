@@ -109,3 +109,10 @@ def _not_a_robot(b: "ModelBuilder", name: A.Name) -> None:
         return
     robots = [n for n, (what, _) in b.top_names.items() if what == "robot"]
     b.diags.error(msg.UNKNOWN_ROBOT_NAME, name.span, name=name.text, hint=b.suggest(name.text, robots))
+
+
+def no_copies_of_robots(b: "ModelBuilder") -> None:
+    """`copy-robot` for each COPY/ of a robot (a second arm is its own ROBOT/ statement)."""
+    for body in b.bodies.values():
+        if body.copy_of is not None and b.top_names.get(body.copy_of, ("",))[0] == "robot":
+            b.diags.error(msg.COPY_ROBOT, body.span, name=body.name, robot=body.copy_of)
