@@ -94,3 +94,11 @@ def test_fits_radii_within_toler_are_equal(radius: str, ok: bool) -> None:
     codes = [d.code.value for d in solved.diagnostics.errors]
     assert ("radius-mismatch" not in codes) == ok
     assert "radius-mismatch" in [d.code.value for d in solve_source(src, "f.rapt").diagnostics.errors]
+
+
+@pytest.mark.parametrize("toler", ["TOLER/ 1e300\n", "TOLER/ 1e300, 1e300\n", ""])
+def test_a_tolerance_beyond_the_task_s_size_is_held_there(toler: str) -> None:
+    options = SolveOptions(tolerance=1e300) if not toler else SolveOptions()
+    solved = solve_source(toler + FLANGE.read_text(), "f.rapt", options)
+    assert _errors(solved) == []
+    assert "misfit" in [d.code.value for d in solved.diagnostics.warnings]

@@ -58,7 +58,9 @@ def task_tolerance(model: Model, override_mm: float | None, scale: float) -> Tas
     if length is None:
         return None
     angle = math.radians(decl.angle) if decl is not None and decl.angle is not None else length / max(1.0, scale)
-    return TaskTolerance(length, angle)
+    # beyond the task's size (or half a radian) a tolerance accepts anything: held there,
+    # so that the algebra's comparisons stay finite numbers
+    return TaskTolerance(min(length, max(1.0, scale)), min(angle, 0.5))
 
 
 def report_misfit(model: Model, poses: dict[Key, np.ndarray], lines: list[int], scale: float,
