@@ -109,7 +109,7 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
     except NumericAmount as e:
         report_numeric_amount(model, e.lines, diags)
         return None
-    if left > 0.0 and demands:
+    if left > 0.0 and (demands or left == float("inf")):
         report_amount_conflict(model, amounts, left, demands, diags)
         return None
     values = {name: a.value for name, a in amounts.items()}

@@ -137,3 +137,14 @@ def test_random_tasks_with_an_action_s_amount_unknown_solve_to_the_amount_they_w
             fixed += 1
             assert math.isclose(w.value, built, rel_tol=1e-9, abs_tol=1e-7), (seed, w.value, built)
     assert tried >= 15 and fixed >= 1 and stopped < tried, (tried, fixed, stopped)
+
+
+def test_an_amount_that_would_need_an_offset_out_of_range_is_an_error_not_a_crash() -> None:
+    src = (ROOT / "examples" / "gripper_jaws.rapt").read_text().replace("OFFSET, W\n", "OFFSET, W + 1e300\n")
+    s = solve_source(src, "g.rapt")
+    assert [d.code.value for d in s.diagnostics.errors] == ["amount-conflict"]
+    # a tiny coefficient is still solved: the jaw at -W alone meets the 30 mm block
+    src = (ROOT / "examples" / "gripper_jaws.rapt").read_text().replace("OFFSET, W\n", "OFFSET, 1e-300*W\n")
+    s = solve_source(src, "g.rapt")
+    assert not s.diagnostics.has_errors and s.solution is not None
+    assert math.isclose(s.solution.amounts["W"].value, 30.0, rel_tol=1e-12)

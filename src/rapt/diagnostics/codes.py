@@ -365,6 +365,7 @@ AMOUNT_NUMERIC = Message("{names} cannot be solved for here: the statements that
 AMOUNT_DEMAND = Text("{name} is {value} by lines {lines}")
 AMOUNT_DEMAND_MORE = Text("{value} by lines {lines}")
 AMOUNT_NO_DEMAND = Text("no value makes the conflict vanish")
+AMOUNT_OUT_OF_RANGE = Text("no finite size: the values it would need put an offset, distance or angle beyond 1e12")
 UNRESOLVED_NOT_A_COSET = Message("{statement} is not a coset relation; left to the numeric back end, not solved",
                                  C.UNRESOLVED)
 

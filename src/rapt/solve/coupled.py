@@ -63,6 +63,16 @@ def _uses(model: Model) -> list[tuple[AmountUse, int, str]]:
     return out
 
 
+_OUT_OF_RANGE = (0,)   # the "lines" of a value at which an offset or move is no number
+_LARGEST = 1e12        # mm or degrees: an evaluated offset, distance or angle beyond is out of range
+
+
+def _in_range(model: Model) -> bool:
+    """Whether every offset and action amount of `model` is a finite number of sensible size."""
+    return all(r.offset is None or (math.isfinite(r.offset) and abs(r.offset) <= _LARGEST) for r in model.relations) \
+        and all(a.amount is None or (math.isfinite(a.amount) and abs(a.amount) <= _LARGEST) for a in model.actions)
+
+
 def substituted(model: Model, values: dict[str, float]) -> Model:
     """The model with every use of the amounts in `values` evaluated (the others kept)."""
     amounts = {name: (replace(a, value=values[name]) if name in values else a) for name, a in model.amounts.items()}
@@ -97,7 +107,10 @@ def solve_amounts(model: Model, probe: Probe, scale: float, tol: float
             def at(w: float, keep: tuple[int, ...] | None = None, name: str = name) -> tuple[float, tuple[int, ...]]:
                 m = model if keep is None else replace(
                     model, relations=[r for r in model.relations if r.span.line in keep])
-                v, lines = probe(substituted(m, {**values, name: w}))
+                trial = substituted(m, {**values, name: w})
+                if not _in_range(trial):
+                    return math.inf, _OUT_OF_RANGE     # no geometry at such a value
+                v, lines = probe(trial)
                 if math.isnan(v):
                     raise NumericAmount(lines)
                 return v, lines
@@ -108,7 +121,8 @@ def solve_amounts(model: Model, probe: Probe, scale: float, tol: float
             mine = tuple(sorted({line for u, line, _ in uses if u.amount == name}))
             unit = next(unit for u, _, unit in uses if u.amount == name)
             found[name] = SolvedAmount(name, w, 1 if free else 0, () if free else why, mine, unit)
-        left, _ = probe(substituted(model, values))
+        final = substituted(model, values)
+        left = probe(final)[0] if _in_range(final) else math.inf
         if left <= tol:
             break
     return found, left, demands
@@ -294,6 +308,7 @@ def report_amount_conflict(model: Model, amounts: dict[str, SolvedAmount], left:
     demands of it ("W is 15 by lines ... and 20 by lines ..."), its statements as notes."""
     first = min((u for u in (*(r.offset_use for r in model.relations), *(a.use for a in model.actions))
                  if u is not None), key=lambda u: u.span)
+    demands = [d for d in demands if math.isfinite(d.value) and abs(d.value) <= _LARGEST]
     wants = " and ".join(
         (msg.AMOUNT_DEMAND if i == 0 or demands[i - 1].amount != d.amount else msg.AMOUNT_DEMAND_MORE).format(
             name=d.amount, value=f"{d.value:.6g}", lines=", ".join(str(x) for x in d.lines))
@@ -304,7 +319,8 @@ def report_amount_conflict(model: Model, amounts: dict[str, SolvedAmount], left:
     notes = tuple((msg.INVOLVED.format(statement=statements[line][0]), Span.at(line, statements[line][1]))
                   for line in named)
     diags.report(Severity.ERROR, msg.AMOUNT_CONFLICT, first.span, notes=notes, names=", ".join(amounts),
-                 size=length_text(left), wants=wants or msg.AMOUNT_NO_DEMAND.format())
+                 size=length_text(left) if math.isfinite(left) else msg.AMOUNT_OUT_OF_RANGE.format(),
+                 wants=wants or msg.AMOUNT_NO_DEMAND.format())
 
 
 def with_amounts(solution: Solution, model: Model, amounts: dict[str, SolvedAmount]) -> Solution:
