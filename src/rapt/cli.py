@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 from typing import Sequence, TextIO
 
 from rapt.diagnostics import Code, render_all
@@ -213,7 +214,10 @@ def _program(args: argparse.Namespace, source: str, out: TextIO, err: TextIO) ->
 
 def entry() -> None:
     """The console script: main(), then out without tearing the heap down object by object
-    (after a large solve that took a second or more; the process ends anyway)."""
+    (after a large solve that took a second or more; the process ends anyway). numpy's
+    RuntimeWarnings (an overflow while a hostile number is checked) are not the user's
+    to read: every problem the user must hear of is a diagnostic."""
+    warnings.filterwarnings("ignore", category=RuntimeWarning)
     code = main()
     try:
         sys.stdout.flush()
