@@ -7,9 +7,10 @@ reduction: `violation(w)` is the size of the conflict the rules find (mm, an ang
 at the task's size), 0 where there is none. The statements are linear in W, and a conflict
 of coset relations is the distance between two cosets, so along W the violation is
 |a (w - w*)| near a consistent w*: two samples give the candidates for w* exactly (the root
-of the line through them, or the point between them), and each candidate is checked by
-reducing again; where another conflict stands at the root of the first, its root is found
-in turn. The result:
+of the line through them, or the point between them), each checked by reducing again; where
+the violation is not affine (an angle off as a turn goes on) the same step from the best
+point so far is a secant search; where another conflict stands at the root of the first,
+its root is found in turn, on its own statements. The result:
 
 - W is fixed (some w* makes the program consistent, and a second sample away from it does
   not): its value, dof 0, and the statements the conflict named away from w* (what fixed
@@ -17,7 +18,9 @@ in turn. The result:
 - W is free (every sample is consistent): dof 1; the program is solved at W = 0, and the
   bodies that move with W share that one motion (`free_motion`: their twists as W moves);
 - no value works: the error `amount-conflict` naming what each conflict demands ("W is 15
-  by lines 45, 47 and 20 by lines 45, 50").
+  by lines 45, 47 and 20 by lines 45, 50");
+- the rules cannot judge a value (the numeric back end would place some bodies): the error
+  `amount-unsupported` (`NumericAmount`), never a guess.
 
 Several unknown amounts are solved one after another, each with the others at their
 current values, for at most three rounds (affine couplings between amounts that fix
@@ -37,16 +40,16 @@ from rapt.diagnostics import Diagnostics, Severity, Span
 from rapt.diagnostics import codes as msg
 from rapt.diagnostics.figures import length_text
 from rapt.model import Model
-from rapt.model.amounts import Amount, AmountUse
+from rapt.model.amounts import AmountUse
 from rapt.network.build import build_network
 from rapt.reduce.engine import reduce_network
 from rapt.solve.motions import Freedom
 from rapt.solve.result import Solution, SolvedAmount
 from rapt.solve.solver import solve_symbolic
 
-__all__ = ["NumericAmount", "Demand", "SolvedAmount", "uses_unknown_amounts", "substituted", "solve_amounts", "Probe", "reduction_probe",
-           "with_free_motions",
-           "report_amount_conflict", "report_numeric_amount", "with_amounts"]
+__all__ = ["Demand", "NumericAmount", "Probe", "SolvedAmount", "reduction_probe", "report_amount_conflict",
+           "report_numeric_amount", "solve_amounts", "substituted", "uses_unknown_amounts", "with_amounts",
+           "with_free_motions"]
 
 # a probe of one value assignment: (violation, lines of the statements the conflict names)
 Probe = Callable[[Model], tuple[float, tuple[int, ...]]]
@@ -232,11 +235,6 @@ def _solve_one(at: At, w0: float, step: float, tol: float
             break                          # back to a conflict already met: they disagree
         w, v, why = moved
     return best[1], tuple(sorted(fixed_by | set(why))), False, wanted
-
-
-def known(model: Model, solved: dict[str, SolvedAmount]) -> dict[str, Amount]:
-    """The model's amounts with the solved values filled in."""
-    return {n: (replace(a, value=solved[n].value) if n in solved else a) for n, a in model.amounts.items()}
 
 
 def reduction_probe(max_cycle: int, tol: Tolerance, scale: float) -> Probe:
