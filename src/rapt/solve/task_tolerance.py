@@ -135,6 +135,7 @@ def best_fit(model: Model, poses: dict[Key, np.ndarray], lines: list[int], toler
     at one pose share one), every other body stays where it is, and every statement that
     reads an unknown is a residual. The poses that change, or None when the fit is no
     better (or the set is larger than MAX_FITTED)."""
+    # the numeric back end (and scipy beneath it) only for a program that needs the fit
     from rapt.solve.check import statement_terms
     from rapt.solve.jacobians import linearize
     from rapt.solve.numeric.levenberg import levenberg_marquardt
