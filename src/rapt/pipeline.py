@@ -186,6 +186,11 @@ def _fit_within(model: Model, solution: Solution, within: TaskTolerance, scale: 
                                for b, p in s.bodies.items()}) for s in solution.situations])
         lines = [v.line for v in batched_violations(model, poses, scale)]
     report_misfit(model, poses, lines, scale, diags)
+    # a relation that holds only within the tolerance is not implied by the others: the
+    # misfit names it, a redundant warning would say the opposite
+    off = set(lines)
+    diags.items[:] = [d for d in diags.items
+                      if not (d.code is msg.REDUNDANT.code and d.span is not None and d.span.line in off)]
     return solution
 
 
