@@ -26,6 +26,7 @@ from rapt.algebra import transforms as tf
 from rapt.algebra.tolerance import Tolerance
 from rapt.network.blocks import biconnected_blocks
 from rapt.network.graph import EYE, WORLD, Network
+from rapt.solve.motions import nearest_axis
 from rapt.solve.placement import Placed
 
 _RANK_RTOL = 1e-8
@@ -361,23 +362,6 @@ def _one_twist(xi: np.ndarray) -> str:
     return f"screw motion about the line through {_fmt(point)} along {_fmt(u)}, pitch {pitch:.6g} mm/rad"
 
 
-def _nearest_axis(rot: np.ndarray, trans: np.ndarray, near: np.ndarray) -> np.ndarray:
-    """The same rotation modulo the span's translations, its axis moved as near `near` as they allow."""
-    v, w = rot[:3], rot[3:]
-    nw2 = float(np.dot(w, w))
-    # the axis point of (v + T a, w) is w x (v + T a) / |w|^2: choose a to approach `near`.
-    # Translations along the axis do not move it (their column is zero): leave them out.
-    cols = [t for t in trans if np.linalg.norm(np.cross(w, t)) > 1e-9 * np.sqrt(nw2) * np.linalg.norm(t)]
-    if not cols:
-        return rot
-    T = np.array(cols)
-    A = np.cross(w, T).T / nw2
-    a, *_ = np.linalg.lstsq(A, near - np.cross(w, v) / nw2, rcond=None)
-    out = rot.copy()
-    out[:3] = v + T.T @ a
-    return out
-
-
 def describe_twists(basis: np.ndarray, near: np.ndarray | None = None) -> str:
     """Words for a span of world twists (v, w), given as rows; axes are placed, where the
     span's translations allow, as near the point `near` (say, the body's origin) as they can be."""
@@ -405,7 +389,7 @@ def describe_twists(basis: np.ndarray, near: np.ndarray | None = None) -> str:
         rots = rots.copy()
         rots[:, :3] -= (q @ (q.T @ rots[:, :3].T)).T
     if near is not None:
-        rots = np.array([_nearest_axis(x, trans, near) for x in rots])
+        rots = np.array([nearest_axis(x, trans, near) for x in rots])
     words = "; ".join(_one_twist(x) for x in rots)
     if t == 1:
         return f"{words}; and translation along {_fmt(trans[0] / np.linalg.norm(trans[0]))}"

@@ -209,7 +209,7 @@ def _motion_words(m: Motion) -> str:
     return f"screw motion about {line}, pitch {m.pitch:.6g} mm/rad"
 
 
-def _nearest_axis(rot: np.ndarray, trans: np.ndarray, near: np.ndarray) -> np.ndarray:
+def nearest_axis(rot: np.ndarray, trans: np.ndarray, near: np.ndarray) -> np.ndarray:
     """The same rotation modulo the span's translations, its axis moved as near `near` as they allow."""
     v, w = rot[:3], rot[3:]
     nw2 = float(np.dot(w, w))
@@ -262,7 +262,7 @@ def freedom_of_twists(basis: np.ndarray, near: np.ndarray | None = None, *, inst
         rots = rots.copy()
         rots[:, :3] -= (q @ (q.T @ rots[:, :3].T)).T
     if near is not None:
-        rots = np.array([_nearest_axis(x, trans, near) for x in rots])
+        rots = np.array([nearest_axis(x, trans, near) for x in rots])
     motions = [_twist_motion(x) for x in rots]
     words = "; ".join(_motion_words(m) for m in motions)
     if t:
