@@ -473,30 +473,32 @@ def dof_by_jacobian(model: Model, poses: Poses, rank_rtol: float = 1e-7,
     is one more unknown column, and the whole system is one component.
     """
     J, insts, group, n, _ = _jac(model, poses, merge_stays=True, shifted=shifted)
-    if shifted:
-        return _dof_one_component(J, insts, group, n, rank_rtol, block_tol)
-    parent = list(range(n))
+    extra = np.arange(6 * n, J.shape[1])     # the amounts' columns: they tie every instance
+    nz = (np.abs(J[:, :6 * n]) > 0).reshape(J.shape[0], n, 6).any(axis=2)
+    if extra.size:
+        comps: dict[int, list[int]] = {0: list(range(n))}
+    else:
+        parent = list(range(n))
 
-    def find(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
+        def find(i: int) -> int:
+            while parent[i] != i:
+                parent[i] = parent[parent[i]]
+                i = parent[i]
+            return i
 
-    nz = (np.abs(J) > 0).reshape(J.shape[0], n, 6).any(axis=2)
-    for r in range(J.shape[0]):
-        idx = np.flatnonzero(nz[r])
-        for i in idx[1:]:
-            a, b = find(int(idx[0])), find(int(i))
-            if a != b:
-                parent[a] = b
-    comps: dict[int, list[int]] = {}
-    for i in range(n):
-        comps.setdefault(find(i), []).append(i)
+        for r in range(J.shape[0]):
+            idx = np.flatnonzero(nz[r])
+            for i in idx[1:]:
+                a, b = find(int(idx[0])), find(int(i))
+                if a != b:
+                    parent[a] = b
+        comps = {}
+        for i in range(n):
+            comps.setdefault(find(i), []).append(i)
     gdof: dict[int, int] = {}
     for members in comps.values():
-        cols = np.concatenate([np.arange(6 * i, 6 * i + 6) for i in members])
-        rows = np.flatnonzero(nz[:, members].any(axis=1))
+        cols = np.concatenate([np.arange(6 * i, 6 * i + 6) for i in members] + [extra])
+        rows = np.flatnonzero(nz[:, members].any(axis=1) | (np.abs(J[:, extra]) > 0).any(axis=1))
         if rows.size == 0:
             for i in members:
                 gdof[i] = 6
@@ -508,7 +510,7 @@ def dof_by_jacobian(model: Model, poses: Poses, rank_rtol: float = 1e-7,
             Jc = np.vstack([Jc, np.zeros((Jc.shape[1] - Jc.shape[0], Jc.shape[1]))])
         _, s, Vt = np.linalg.svd(Jc)
         rank = int(np.sum(s > rank_rtol * s[0])) if s[0] > 0 else 0
-        N = Vt[rank:].T                      # orthonormal null-space basis
+        N = Vt[rank:].T                      # orthonormal null-space basis (amount rows last)
         for pos, i in enumerate(members):
             blockN = N[6 * pos:6 * pos + 6, :]
             if blockN.size == 0:
@@ -516,21 +518,6 @@ def dof_by_jacobian(model: Model, poses: Poses, rank_rtol: float = 1e-7,
                 continue
             sb = np.linalg.svd(blockN, compute_uv=False)
             gdof[i] = int(np.sum(sb > block_tol))
-    return {inst: gdof[group[inst]] for inst in insts}
-
-
-def _dof_one_component(J: np.ndarray, insts: list[Instance], group: dict[Instance, int], n: int,
-                       rank_rtol: float, block_tol: float) -> dict[Instance, int]:
-    """Per instance the rank of its rows of the null space of all of J (amount columns last)."""
-    if J.shape[0] < J.shape[1]:
-        J = np.vstack([J, np.zeros((J.shape[1] - J.shape[0], J.shape[1]))])
-    _, s, Vt = np.linalg.svd(J)
-    rank = int(np.sum(s > rank_rtol * s[0])) if s.size and s[0] > 0 else 0
-    N = Vt[rank:].T
-    gdof = {}
-    for i in range(n):
-        blockN = N[6 * i:6 * i + 6, :]
-        gdof[i] = int(np.sum(np.linalg.svd(blockN, compute_uv=False) > block_tol)) if blockN.size else 0
     return {inst: gdof[group[inst]] for inst in insts}
 
 
