@@ -10,7 +10,7 @@ from contextlib import contextmanager
 from dataclasses import replace
 from typing import Iterator
 
-from rapt.algebra.tolerance import DEFAULT_TOL
+from rapt.algebra.tolerance import DEFAULT_TOL, Tolerance
 from rapt.diagnostics import Diagnostics
 from rapt.diagnostics import codes as msg
 from rapt.model import Model
@@ -101,9 +101,7 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
     at their values)."""
     if not uses_unknown_amounts(model):
         return _solve_positions(model, diags, options)
-    scale = model_scale(model)
-    within = task_tolerance(model, options.tolerance, scale)
-    tol = DEFAULT_TOL.scaled(scale) if within is None else within.algebra(scale)
+    scale, _, tol = _tolerances(model, options)
     try:
         amounts, left, demands = solve_amounts(model, reduction_probe(options.max_cycle, tol, scale), scale, 0.0)
     except NumericAmount as e:
@@ -131,11 +129,17 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
     return with_amounts(solution, model, amounts)
 
 
-def _solve_positions(model: Model, diags: Diagnostics, options: SolveOptions) -> Solution | None:
-    """Every body's pose in every situation, and the amounts of the actions (no unknown amounts)."""
+def _tolerances(model: Model, options: SolveOptions) -> tuple[float, TaskTolerance | None, Tolerance]:
+    """The task's size (mm), its tolerance (TOLER/, --tolerance; None: rounding error only)
+    and the algebra's tolerance from them."""
     scale = model_scale(model)
     within = task_tolerance(model, options.tolerance, scale)
-    tol = DEFAULT_TOL.scaled(scale) if within is None else within.algebra(scale)
+    return scale, within, DEFAULT_TOL.scaled(scale) if within is None else within.algebra(scale)
+
+
+def _solve_positions(model: Model, diags: Diagnostics, options: SolveOptions) -> Solution | None:
+    """Every body's pose in every situation, and the amounts of the actions (no unknown amounts)."""
+    scale, within, tol = _tolerances(model, options)
     network = build_network(model)
     reduction = reduce_network(network, diags, max_cycle=options.max_cycle, tol=tol, report=False)
     if reduction.conflicts:

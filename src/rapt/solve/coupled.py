@@ -59,7 +59,13 @@ def uses_unknown_amounts(model: Model) -> bool:
     return any(r.offset_use is not None for r in model.relations) or any(a.use is not None for a in model.actions)
 
 
+def _first_use(model: Model) -> AmountUse:
+    """The use of an unknown amount first in the source (where its errors are reported)."""
+    return min((u for u, _, _ in _uses(model)), key=lambda u: u.span)
+
+
 def _uses(model: Model) -> list[tuple[AmountUse, int, str]]:
+    """Every use of an unknown amount: the use, its statement's line, the unit it reads."""
     out = [(r.offset_use, r.span.line, "mm") for r in model.relations if r.offset_use is not None]
     out += [(a.use, a.span.line, "deg" if a.kind.value == "TWIST" else "mm") for a in model.actions
             if a.use is not None]
@@ -304,8 +310,7 @@ def report_amount_conflict(model: Model, amounts: dict[str, SolvedAmount], left:
                            diags: Diagnostics) -> None:
     """The error `amount-conflict` at the first use of an amount: what each conflict
     demands of it ("W is 15 by lines ... and 20 by lines ..."), its statements as notes."""
-    first = min((u for u in (*(r.offset_use for r in model.relations), *(a.use for a in model.actions))
-                 if u is not None), key=lambda u: u.span)
+    first = _first_use(model)
     demands = [d for d in demands if math.isfinite(d.value) and abs(d.value) <= _LARGEST]
     wants = " and ".join(
         (msg.AMOUNT_DEMAND if i == 0 or demands[i - 1].amount != d.amount else msg.AMOUNT_DEMAND_MORE).format(
@@ -331,9 +336,7 @@ def with_amounts(solution: Solution, model: Model, amounts: dict[str, SolvedAmou
 def report_numeric_amount(model: Model, lines: tuple[int, ...], diags: Diagnostics) -> None:
     """The error `amount-unsupported` at the first use: the amounts' statements need the
     numeric back end, where an amount is no unknown yet."""
-    first = min((u for u in (*(r.offset_use for r in model.relations), *(a.use for a in model.actions))
-                 if u is not None), key=lambda u: u.span)
-    names = sorted({u.amount for u in (*(r.offset_use for r in model.relations), *(a.use for a in model.actions))
-                    if u is not None and u.amount is not None})
+    first = _first_use(model)
+    names = sorted({u.amount for u, _, _ in _uses(model) if u.amount is not None})
     diags.error(msg.AMOUNT_NUMERIC, first.span, names=", ".join(names),
                 lines=", ".join(str(x) for x in lines) or "?")

@@ -187,10 +187,7 @@ def _warn_redundant(g: Group, J: Matrix, diags: Diagnostics) -> None:
     """`redundant` for the group's statements whose rows add no rank at its solution (once
     per statement: the symbolic rules may have said it already)."""
     lins = g.system.lins
-    blocks, r0 = [], 0
-    for lin in lins:
-        blocks.append(slice(r0, r0 + lin.length_rows.size))
-        r0 += lin.length_rows.size
+    blocks = [slice(r0, r0 + lin.length_rows.size) for r0, lin in zip(g.system.offsets, lins)]
     said = {(d.span.line, d.span.column) for d in diags.warnings if d.code is msg.REDUNDANT.code and d.span}
     for i in redundant_rows(J, blocks):
         t = lins[i].term
