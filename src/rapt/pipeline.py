@@ -125,7 +125,7 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
         if a.dof:
             moved = _solve_positions(substituted(model, {**values, a.name: a.value + step}), Diagnostics(), options)
             if moved is not None:
-                solution = with_free_motions(solution, moved, a, step)
+                solution = with_free_motions(solution, moved, a, step, scale)
     return with_amounts(solution, model, amounts)
 
 

@@ -268,7 +268,8 @@ def reduction_probe(max_cycle: int, tol: Tolerance, scale: float) -> Probe:
     return probe
 
 
-def with_free_motions(solution: Solution, moved: Solution, amount: SolvedAmount, step: float) -> Solution:
+def with_free_motions(solution: Solution, moved: Solution, amount: SolvedAmount, step: float,
+                      scale: float) -> Solution:
     """`solution` (at the amount's value) with the motion a free amount gives: each body
     instance whose pose differs in `moved` (the amount `step` further) keeps one more DOF,
     shared with the others that move with it."""
@@ -293,7 +294,7 @@ def with_free_motions(solution: Solution, moved: Solution, amount: SolvedAmount,
             together = f"{amount.name} free: {' and '.join(names)} move together" if others else \
                 f"{amount.name} free: {b} moves with it"
             basis = np.vstack([f.twists, xi[None, :]])
-            scaled = basis / np.r_[np.full(3, max(1.0, step * 10.0)), np.ones(3)]   # (v / L, w)
+            scaled = basis / np.r_[np.full(3, max(1.0, scale)), np.ones(3)]   # (v / L, w)
             if np.linalg.matrix_rank(scaled, tol=1e-9) <= f.dof:
                 # the motion the amount gives is one the body has already (another amount's)
                 bodies[b] = replace(p, freedom=replace(f, amounts=(*f.amounts, amount.name)))
