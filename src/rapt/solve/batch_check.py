@@ -6,7 +6,6 @@ batched too; actions and grasps, which are few, use the per-statement terms.
 from __future__ import annotations
 
 from array import array
-from typing import Any
 
 import math
 
