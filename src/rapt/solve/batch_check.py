@@ -5,9 +5,8 @@ batched too; actions and grasps, which are few, use the per-statement terms.
 """
 from __future__ import annotations
 
-from array import array
-
 import math
+from array import array
 
 import numpy as np
 
