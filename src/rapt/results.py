@@ -3,17 +3,18 @@
 them, above every stage whose results they hold; `rapt.pipeline` makes them."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from rapt.diagnostics import Diagnostics
 from rapt.model import Model
+from rapt.records import record
 from rapt.solve.result import Solution
 from rapt.syntax.ast import Program
 
 __all__ = ["Checked", "Solved"]
 
 
-@dataclass
+@record
 class Checked:
     """A checked program: its diagnostics, the tree (unless the check streamed it), the model
     (None while any error stands) and the seconds spent (parse_s, check_s)."""
@@ -24,7 +25,7 @@ class Checked:
     timing: dict[str, float] = field(default_factory=dict)
 
 
-@dataclass
+@record
 class Solved:
     """A solved program: its diagnostics, the model, the solution (None when there are errors)
     and the seconds spent (parse_s, check_s, solve_s, total_s)."""

@@ -12,7 +12,6 @@ dim H1 + dim H2' - dim(H1 ∩ H2').
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 from . import _structure
 from ._construct import fast_constructor
@@ -20,10 +19,12 @@ from .cosets import Coset, _coset
 from .subgroups import Subgroup
 from .tolerance import DEFAULT_TOL, Tolerance
 
+from rapt.records import record
+
 __all__ = ["Composition", "compose_cosets", "product_dim", "product_subgroup", "intersect_subgroups"]
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@record(frozen=True, eq=False, slots=True)
 class Composition:
     """``coset``: the product as one coset, or None when it is not one; ``dim``: its dimension."""
 

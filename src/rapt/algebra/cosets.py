@@ -10,7 +10,6 @@ the relative position maps into (for ``b2a``, a's body frame).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -19,6 +18,8 @@ from ._construct import fast_constructor
 from .subgroups import Subgroup, join, split
 from .tolerance import DEFAULT_TOL, Tolerance
 from .transforms import ArrayLike, inverse, translation
+
+from rapt.records import record
 
 __all__ = ["Coset"]
 
@@ -31,7 +32,7 @@ def _mul_inv(T: np.ndarray, a: np.ndarray) -> tuple[V.Mat, V.Vec]:
     return R, V.sub(tT, V.matvec(R, ta))
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@record(frozen=True, eq=False, slots=True)
 class Coset:
     """The right coset ``group @ rep``; ``rep`` is one member (4x4)."""
 

@@ -15,7 +15,6 @@ choice removes is the violation. The result is (H1 ∩ H2) x, or empty.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from math import atan2, remainder, sqrt
 
 import numpy as np
@@ -28,11 +27,13 @@ from .cosets import Coset, _coset
 from .subgroups import IDENTITY as _IDENTITY, Subgroup, SubgroupKind, Subspace, join, split
 from .tolerance import DEFAULT_TOL, Tolerance
 
+from rapt.records import record
+
 K = SubgroupKind
 _TURNS = sorted(range(-8, 9), key=abs)  # 0, -1, 1, -2, 2, ...
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@record(frozen=True, eq=False, slots=True)
 class Intersection:
     """Outcome of intersecting two cosets.
 

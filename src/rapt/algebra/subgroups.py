@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from enum import Enum
 
 import numpy as np
@@ -26,6 +26,8 @@ from ._construct import field_writer, fields_constructor
 from ._vec import Mat, Vec
 from .tolerance import DEFAULT_TOL, Tolerance
 from .transforms import ArrayLike, exp, translation
+
+from rapt.records import record
 
 
 class SubgroupKind(Enum):
@@ -133,7 +135,7 @@ _KIND_DATA: dict[SubgroupKind, tuple[int, int, int, bool, bool, bool]] = {
 }
 
 
-@dataclass(frozen=True, eq=False, init=False, slots=True)
+@record(frozen=True, eq=False, init=False, slots=True)
 class Subgroup:
     """A displacement subgroup: ``kind`` plus geometric data in one frame.
 

@@ -1,10 +1,11 @@
 """The one tolerance object of the algebra: how close counts as equal."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from rapt.records import record
 
 
-@dataclass(frozen=True)
+
+@record(frozen=True)
 class Tolerance:
     """Absolute tolerances: ``linear`` in mm, ``angular`` in rad.
 

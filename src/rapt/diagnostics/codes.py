@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import functools
 import string
-from dataclasses import dataclass
 from enum import Enum
+
+from rapt.records import record
 
 
 class Code(Enum):
@@ -113,7 +114,7 @@ def _fields(template: str) -> frozenset[str]:
     return frozenset(names)
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Text:
     """Message text with no code: a note, or a hint appended to a message."""
 
@@ -128,7 +129,7 @@ class Text:
         return _fields(self.template)
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Message:
     """A diagnostic's text, a `str.format` template, and the code it is reported under."""
 

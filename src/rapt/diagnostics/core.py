@@ -2,11 +2,12 @@
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, field
+from dataclasses import field
 from enum import Enum
 from typing import Iterator
 
 from rapt.diagnostics.codes import Code, Message, message_of
+from rapt.records import record
 
 
 _FIELD = 32                      # bits per field of a packed Span
@@ -125,7 +126,7 @@ class Severity(Enum):
     NOTE = "note"
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Diagnostic:
     severity: Severity
     code: Code
@@ -149,7 +150,7 @@ class Diagnostic:
         return out
 
 
-@dataclass
+@record
 class Diagnostics:
     """Collects diagnostics for one source text, in the order reported."""
 

@@ -16,15 +16,15 @@ True
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Mapping
 
 from rapt.diagnostics import Span
+from rapt.records import record
 
 __all__ = ["Amount", "AmountUse"]
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Amount:
     """`name = AMOUNT/ [value]`: `value` None for an unknown amount (one number for the whole
     program, to be solved for); `span` is its name's."""
@@ -34,7 +34,7 @@ class Amount:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class AmountUse:
     """``scale * amount + offset``; a plain number is ``amount`` None, ``scale`` 0 and the
     number as ``offset``. In mm or degrees, as the place it stands in reads it."""

@@ -9,17 +9,18 @@ equal geometry share one read-only `feature2body` array.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any, Iterator, Mapping
 
 import numpy as np
 
 from rapt.diagnostics import Span
 from rapt.model.amounts import Amount, AmountUse
+from rapt.records import record
 from rapt.vocabulary import ActionKind, FeatureKind, RelationKind
 
 
-@dataclass(eq=False, slots=True)
+@record(eq=False, slots=True)
 class Feature:
     name: str
     kind: FeatureKind
@@ -67,7 +68,7 @@ class FeatureTable(Mapping[str, Feature]):
         return f"FeatureTable({dict(self)!r})"
 
 
-@dataclass(eq=False, slots=True)
+@record(eq=False, slots=True)
 class Body:
     name: str
     features: Mapping[str, Feature]  # by name, in declaration order (a dict or a FeatureTable)
@@ -76,7 +77,7 @@ class Body:
     copy_of: str | None = None
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class FeatureRef:
     body: str
     feature: str
@@ -86,7 +87,7 @@ class FeatureRef:
     resolved: Feature | None = field(default=None, compare=False, repr=False)
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class Relation:
     """A relation stated in one situation. For FIX_BODY, `a` and `b` are None.
 
@@ -112,7 +113,7 @@ class Relation:
         return (self.a.body, self.b.body)
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class Action:
     """The action that ends situation `situation` and starts `situation + 1`.
 
@@ -134,14 +135,14 @@ class Action:
     use: AmountUse | None = None
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class Situation:
     index: int
     name: str
     span: Span | None             # of its SITU statement, if any
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class RobotDecl:
     """`NAME = ROBOT/ ...`: a body (`Model.bodies[name]`, one feature BASE) that is a robot.
 
@@ -162,7 +163,7 @@ class RobotDecl:
     model_span: Span | None = None
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class ToolDecl:
     """`TOOL / R, F OF B`: in every situation F's frame is robot R's flange frame."""
 
@@ -170,7 +171,7 @@ class ToolDecl:
     feature: FeatureRef
     span: Span
     text: str = ""
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class ToleranceDecl:
     """`TOLER/ length [, angle]`: mm, and degrees as written (None when not given)."""
 
@@ -179,7 +180,7 @@ class ToleranceDecl:
     span: Span
 
 
-@dataclass
+@record
 class Model:
     bodies: dict[str, Body] = field(default_factory=dict)
     situations: list[Situation] = field(default_factory=list)

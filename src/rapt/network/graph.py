@@ -11,13 +11,14 @@ refines all.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
 from rapt.algebra import Coset
 from rapt.algebra import transforms as tf
 from rapt.network.provenance import Provenance, Source
+from rapt.records import record
 
 WORLD = 0
 EYE = np.eye(4)
@@ -29,7 +30,7 @@ EYE.setflags(write=False)
 NO_LINKS: set[int] = frozenset()  # type: ignore[assignment]  # an empty set that is never changed
 
 
-@dataclass(eq=False, slots=True)
+@record(eq=False, slots=True)
 class Cell:
     """The value a link (or all links of one grasp) holds: a coset and its provenance."""
 
@@ -42,7 +43,7 @@ class Cell:
         return len(self.links) > 1
 
 
-@dataclass(eq=False, slots=True)
+@record(eq=False, slots=True)
 class Link:
     a: int
     b: int
@@ -82,7 +83,7 @@ class Link:
         return coset_b2a.transport(li, ri)
 
 
-@dataclass(eq=False, slots=True)
+@record(eq=False, slots=True)
 class NonCoset:
     """A relation that is no coset (a face against a shaft, edge or vertex).
 
@@ -95,7 +96,7 @@ class NonCoset:
     source: Source
 
 
-@dataclass(eq=False, slots=True)
+@record(eq=False, slots=True)
 class StatedLink:
     """A link as the program states it; `tie` groups the links of one grasp. A value, never
     changed once made (not `frozen=True`: one is made per statement, and frozen is dearer)."""
@@ -107,13 +108,13 @@ class StatedLink:
     tie: int | None = None
 
 
-@dataclass(slots=True)
+@record(slots=True)
 class NodeInfo:
     body: str
     situation: int
 
 
-@dataclass
+@record
 class Network:
     nodes: list[NodeInfo] = field(default_factory=list)        # index = node id; 0 is WORLD
     node_of: dict[tuple[str, int], int] = field(default_factory=dict)

@@ -8,10 +8,11 @@ that makes construction about three times dearer, and one of each is made per st
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from rapt.records import record
 
 
-@dataclass(slots=True, unsafe_hash=True)
+
+@record(slots=True, unsafe_hash=True)
 class Source:
     """A statement of the program a link comes from."""
 
@@ -21,7 +22,7 @@ class Source:
     text: str
 
 
-@dataclass(eq=False, slots=True)
+@record(eq=False, slots=True)
 class Provenance:
     rule: str                               # "statement", "solution", "merge", "chain"
     parents: tuple["Provenance", ...] = ()

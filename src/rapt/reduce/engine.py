@@ -17,13 +17,13 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
 from rapt.algebra.tolerance import DEFAULT_TOL, Tolerance
 from rapt.diagnostics import Diagnostics
 from rapt.network.graph import Cell, Link, Network, StatedLink
+from rapt.records import record
 from rapt.reduce.chaining import chain_pass, chain_pass_on_cycles
 from rapt.reduce.conflicts import emit
 from rapt.reduce.merge import merge, merge_fast
@@ -57,7 +57,7 @@ def _put_stated_fast(st: State, stated: list[StatedLink]) -> None:
         insert_fast(st, link)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Rules:
     """One implementation of each rule, and the state they work on."""
 
@@ -72,7 +72,7 @@ PLAIN = Rules("plain", State, _put_stated_plain, merge, chain_pass)
 FAST = Rules("fast", MemoState, _put_stated_fast, merge_fast, chain_pass_on_cycles)
 
 
-@dataclass
+@record
 class Reduction:
     net: Network
     absorbed: dict[int, Absorbed]

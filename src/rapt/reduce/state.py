@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
@@ -12,9 +12,10 @@ from rapt.algebra.tolerance import Tolerance
 from rapt.diagnostics import Diagnostics
 from rapt.network.graph import Link, Network
 from rapt.network.provenance import Provenance, Source
+from rapt.records import record
 
 
-@dataclass(slots=True)
+@record(slots=True)
 class Absorbed:
     """Node `node` was folded into `into`: P_node = P_into @ node2into. A value, never
     changed once made (not `frozen=True`, which makes one per merge dearer)."""
@@ -24,7 +25,7 @@ class Absorbed:
     prov: Provenance
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Conflict:
     """What cannot hold (`message`, a registry Text formatted), how far from holding it is
     (`violation`, the larger of `linear` in mm and `angular` in rad) and the statements."""
@@ -36,7 +37,7 @@ class Conflict:
     angular: float = 0.0
 
 
-@dataclass
+@record
 class State:
     """The reduction as it stands. Its `intersect`, `inverse` and `root` are the plain
     definitions; `MemoState` gives the same answers from memos."""
@@ -85,7 +86,7 @@ class State:
                 self.merge_queue.append(lk)
 
 
-@dataclass
+@record
 class MemoState(State):
     """State with memos: intersections and inverses of the very same objects (repeated
     parts state identical links, one shared coset each) and the roots already followed

@@ -17,12 +17,13 @@ mm or dimensionless direction differences (~rad), as `length_rows` says.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Callable, Protocol
 
 import numpy as np
 
 from rapt.algebra import Coset
+from rapt.records import record
 from rapt.vocabulary import ActionKind, FeatureKind, RelationKind
 
 __all__ = ["Variant", "RelationSpec", "ActionSpec", "ResidualFn", "JacobianFn", "CosetFn",
@@ -53,7 +54,7 @@ def _no_params(fa: FeatureLike, fb: FeatureLike, offset: float | None) -> tuple[
     return ()
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Variant:
     """One relation kind on one (unordered) pair of feature kinds.
 
@@ -83,7 +84,7 @@ class Variant:
         return self.ordered and k1 is not self.first and k2 is self.first
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class RelationSpec:
     """A relation kind: its keyword and its variants by feature-kind pair."""
 
@@ -140,7 +141,7 @@ ActionJacobianFn = Callable[[np.ndarray, np.ndarray, np.ndarray, "float | None"]
 ActionCosetFn = Callable[[np.ndarray, "float | None"], Coset]
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class ActionSpec:
     """An action kind. ``moves`` is False for GRASP and RELEASE (they start a situation in
     which nothing has moved); ``coset`` None with ``moves`` is a free move (MOVE / B).

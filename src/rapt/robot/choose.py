@@ -29,11 +29,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 from numpy.typing import NDArray
 
+from rapt.records import record
 from rapt.robot.configuration import Configuration, configuration, configuration_signs
 from rapt.robot.ik import (BatchSolutions, IKMethod, Unreachable, UnreachableReason, concatenate,
                            ik_method, out_of_reach, solve_ik, solve_ik_arrays, solve_ik_batch)
@@ -53,7 +54,7 @@ _T_RESOLUTION = 1e-7
 _BRANCH_JUMP = 0.5
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Freedom:
     """Flange targets ``flange2base(t)`` for t in [lower, upper] (k parameters, k = 1 or 2).
 
@@ -83,7 +84,7 @@ def spin_freedom(axis2base: Array, flange2base_at_zero: Array, samples: int = 12
     return Freedom(family, (-math.pi,), (math.pi,), (True,), samples)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Choice:
     """What the robot takes: the parameter ``t`` (empty without freedom), the flange pose
     (4, 4, mm), the ``joints`` (n,: near the previous ones) and the same ``solution``
@@ -147,7 +148,7 @@ def best_index(changed: NDArray[np.bool_], max_change: Array, margin: Array,
     return int(idx[np.argmin(total[idx])])
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Candidates:
     """Offered solutions of many poses, flattened: which pose, wrapped and unwrapped."""
 
@@ -209,7 +210,7 @@ def choose(model: RobotModel, target: Freedom | Array, previous: Array,
     return _choice(model, best, previous, keep)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class _Best:
     """The best so far: its parameter, pose, the solutions offered there, the solution."""
 

@@ -27,11 +27,11 @@ For a UR arm at a generic pose the 8 solutions have 8 distinct configurations.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from rapt.records import record
 from rapt.robot.model import Array, JointKind, RobotModel, chain_frames
 
 BOUNDARY = 1e-9
@@ -39,7 +39,7 @@ _UR_WORDS = (("shoulder", "left", "right"), ("elbow", "up", "down"),
              ("wrist", "flipped", "not flipped"))
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Configuration:
     """Per part: its name, its sign (+1 for the first word, -1 the second, 0 singular)."""
 

@@ -22,13 +22,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
 
 import numpy as np
 
 from rapt.diagnostics import Diagnostics
 from rapt.diagnostics import codes as msg
 from rapt.model.model import Model, ToolDecl
+from rapt.records import record
 from rapt.robot.choose import Choice, Freedom, choose, current_configuration, unwrap_near
 from rapt.robot.configuration import Configuration, configuration
 from rapt.robot.ik import Unreachable, UnreachableReason, solve_ik
@@ -54,7 +55,7 @@ NO_LIMITS_MARGIN = 2.0 * math.pi
 Resolve = Callable[[Model], "tuple[Solution | None, Diagnostics]"]
 
 
-@dataclass
+@record
 class Followed:
     """What following one robot gave: its steps (empty when a situation failed), the
     solution with its pins, the pins, and the diagnostics of the last solve (None if the

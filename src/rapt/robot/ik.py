@@ -28,13 +28,13 @@ below the base's z = 0 plane. When none is offered, ``unreachable`` says why.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from enum import Enum
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from rapt.records import record
 from rapt.robot import ik_numeric
 from rapt.robot.ik_eaik import eaik_solver
 from rapt.robot.ik_ur import WRIST_SINGULAR, is_ur_table, ur_candidates
@@ -61,7 +61,7 @@ class UnreachableReason(Enum):
     BELOW_FLOOR = "below the mounting plane"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Unreachable:
     """Why no solution is offered.
 
@@ -78,7 +78,7 @@ class Unreachable:
     past_limit: float = 0.0
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class IKResult:
     """The offered ``solutions`` (k, n): rad wrapped to (-pi, pi], mm for prismatic
     joints; every verified solution ``found`` (k', n) with its two checks (k',).
@@ -135,7 +135,7 @@ def solve_ik_batch(model: RobotModel, flange2base: Array, near: Array | None = N
     return results
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class BatchSolutions:
     """:func:`solve_ik_batch`'s findings as arrays, for callers that sample many poses:
     candidate ``joints`` (m, k, n), which are verified distinct solutions (``valid``),

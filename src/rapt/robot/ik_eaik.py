@@ -13,16 +13,16 @@ forward kinematics (EAIK's least-squares answers, flagged ``is_LS``, included).
 from __future__ import annotations
 
 import weakref
-from dataclasses import dataclass
 
 import numpy as np
 
+from rapt.records import record
 from rapt.robot.model import Array, JointKind, RobotModel, chain_frames
 
 _MM_PER_M = 1000.0
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class EaikSolver:
     """A 6R model's chain as EAIK sees it, and EAIK's kinematic family for it."""
 

@@ -21,13 +21,15 @@ from __future__ import annotations
 
 import math
 import weakref
-from dataclasses import dataclass, field
+from dataclasses import field
 from enum import Enum
 from functools import cached_property
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+from rapt.records import record
 
 Array = NDArray[np.float64]
 
@@ -45,7 +47,7 @@ class JointKind(Enum):
     PRISMATIC = "prismatic"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Joint:
     """One joint of a serial chain.
 
@@ -73,7 +75,7 @@ class Joint:
         return self.kind is JointKind.REVOLUTE
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class DHTable:
     """Standard Denavit-Hartenberg parameters, one entry per joint (mm and rad).
 
@@ -86,7 +88,7 @@ class DHTable:
     alpha: tuple[float, ...]
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class RobotModel:
     """A serial arm. ``family`` names a closed-form solver that knows its geometry
     (``"UR"`` with ``dh`` set); otherwise the IK is EAIK's or numeric."""

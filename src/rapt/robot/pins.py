@@ -15,18 +15,19 @@ conflict that involves them says where they came from.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
 from rapt.model.model import Body, Feature, FeatureRef, Model, Relation, ToolDecl
+from rapt.records import record
 from rapt.solve.result import SituationResult, Solution
 from rapt.vocabulary import FeatureKind, RelationKind
 
 _FLANGE = "FLANGE"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Pin:
     """The tool of ``tool.robot`` held in situation ``situation`` at flange2world (4, 4)."""
 

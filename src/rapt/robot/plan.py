@@ -7,9 +7,10 @@ Lengths are mm and angles radians here, as everywhere in :mod:`rapt.robot`.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from enum import Enum
 
+from rapt.records import record
 from rapt.robot.model import Array
 
 
@@ -25,7 +26,7 @@ class ToolAction(Enum):
     RELEASE = "RELEASE"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ToolEvent:
     """A GRASP or RELEASE at a situation: its statement's text and line."""
 
@@ -34,7 +35,7 @@ class ToolEvent:
     line: int
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class PlanStep:
     """One situation: index, name, the line of the statement that leads to it (or fixes
     the tool, for situation 0), the joints (n,: rad, mm for prismatic joints), the flange
@@ -49,7 +50,7 @@ class PlanStep:
     events: tuple[ToolEvent, ...] = ()
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class RobotPlan:
     """A robot's program: its name in the task, its model, its joints' names as its
     description names them (ROS names), which joints are prismatic, the joints before

@@ -20,11 +20,11 @@ A part of a configuration that is singular (sign 0) keeps the side it had before
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from rapt.records import record
 from rapt.robot.choose import (Candidates, Choice, Freedom, Samples, best_index, choose,
                                current_configuration, measure, offered_candidates, sample, unwrap_near)
 from rapt.robot.configuration import Configuration, configuration_signs
@@ -32,7 +32,7 @@ from rapt.robot.ik import BatchSolutions, Unreachable, solve_ik_arrays
 from rapt.robot.model import Array, RobotModel
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ConfigurationChange:
     """The robot must change configuration between situations ``before`` and ``after``
     (indices into the targets): the ``parts`` that change, and both labels."""
@@ -44,7 +44,7 @@ class ConfigurationChange:
     after_label: str
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class SequencePlan:
     """Per target its choice (or why it is not reached), and the configuration changes."""
 
@@ -110,7 +110,7 @@ def _found(target: Freedom | Array, samples: Samples | None, model: RobotModel,
     return solve_ik_arrays(model, target[None], start[None])
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class _Signed:
     """A target's offered candidates and their configurations' signs (k, parts), the same
     for every trial plan: which solutions are offered does not depend on the previous

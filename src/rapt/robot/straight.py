@@ -17,12 +17,12 @@ change it, as at a wrist flip), or where the branch jumps.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
+from rapt.records import record
 from rapt.robot.choose import unwrap_near
 from rapt.robot.configuration import configuration_signs
 from rapt.robot.ik import BatchSolutions, Unreachable, solve_ik, solve_ik_arrays
@@ -38,7 +38,7 @@ class MoveProblem(Enum):
     BRANCH_JUMP = "branch jump"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class StraightMove:
     """The check's outcome: ``fraction`` of the way (0 to 1) where it fails (1 if it does
     not), the tracked ``joints`` (k, n) up to there, and what went wrong."""

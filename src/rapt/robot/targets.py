@@ -21,10 +21,10 @@ order, and the caller's check after pinning the choice says so.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
+from rapt.records import record
 from rapt.robot.choose import Freedom
 from rapt.robot.model import Array, JointKind, RobotModel
 from rapt.solve.result import Method, Placement
@@ -36,7 +36,7 @@ _PITCH = 1e-9
 _SAMPLES = 120
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ToolFreedom:
     """What a body may still do in one situation, in world terms: its DOF, twists (dof, 6)
     (v in mm, w in rad) spanning those motions, their description, and whether they are
@@ -80,7 +80,7 @@ def exp_twists(xi: Array) -> Array:
     return M
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Motions:
     """A basis of a freedom for choosing: twists (k, 6) scaled so that each parameter is
     an angle (rad) or a length (mm), and per parameter whether it is periodic (a pure
@@ -125,7 +125,7 @@ def reach_mm(model: RobotModel) -> float:
     return sum(lengths) + sum(s for s in slides if math.isfinite(s))
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Target:
     """The flange's target in one situation: flange2base (4, 4) at the solved pose, and,
     where the tool body keeps freedom the stage can choose within, the family of flange

@@ -8,17 +8,17 @@ the turn of Y's x axis about z, in degrees as the language writes angles.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from rapt.algebra import transforms as tf
 from rapt.model import ActionKind, Model
+from rapt.records import record
 from rapt.relations import ACTIONS
 from rapt.solve.result import Solution
 
 __all__ = ["ActionAmount", "action_amounts"]
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class ActionAmount:
     """One action: its statement's line, kind keyword, the body it moves, and the amount it
     moved by (None for a free MOVE, GRASP and RELEASE) in `unit` ("mm", "deg" or None);

@@ -7,13 +7,13 @@ written, whatever the reduction derived.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
 from rapt.model import Model, RelationKind
 from rapt.model.grasps import grasp_periods, moved_together
+from rapt.records import record
 from rapt.relations import ACTIONS
 from rapt.solve import residuals as R
 
@@ -21,7 +21,7 @@ Key = tuple[str, int]
 Poses = dict[Key, np.ndarray]
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Term:
     line: int
     column: int
@@ -36,7 +36,7 @@ class Term:
         return self.fn(*(poses[k] for k in self.keys))
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Violation:
     line: int
     text: str

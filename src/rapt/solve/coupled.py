@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
@@ -42,6 +42,7 @@ from rapt.diagnostics.figures import length_text
 from rapt.model import Model
 from rapt.model.amounts import AmountUse
 from rapt.network.build import build_network
+from rapt.records import record
 from rapt.reduce.engine import reduce_network
 from rapt.solve.motions import Freedom
 from rapt.solve.result import Solution, SolvedAmount
@@ -146,7 +147,7 @@ class NumericAmount(Exception):
         self.lines = lines
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Demand:
     """A value of `amount` that makes the conflict of the statements on `lines` vanish."""
 

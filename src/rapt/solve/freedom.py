@@ -16,7 +16,6 @@ among nodes whose world cosets have equal groups.
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -26,13 +25,14 @@ from rapt.algebra import transforms as tf
 from rapt.algebra.tolerance import Tolerance
 from rapt.network.blocks import biconnected_blocks
 from rapt.network.graph import EYE, WORLD, Network
+from rapt.records import record
 from rapt.solve.motions import nearest_axis
 from rapt.solve.placement import Placed
 
 _RANK_RTOL = 1e-8
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@record(frozen=True, eq=False, slots=True)
 class Freedom:
     dof: int
     description: str

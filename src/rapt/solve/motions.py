@@ -19,12 +19,12 @@ are written 0.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
 
 from rapt.algebra import Subgroup, SubgroupKind
+from rapt.records import record
 
 __all__ = ["Motion", "MotionKind", "Freedom", "freedom_of_group", "freedom_of_twists", "FIXED", "FREE",
            "canonical_axis", "fmt_vec"]
@@ -40,7 +40,7 @@ class MotionKind(Enum):
     TRANSLATION = "translation"
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Motion:
     """One motion of a freedom's basis, in world coordinates.
 
@@ -54,7 +54,7 @@ class Motion:
     pitch: float = 0.0
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@record(frozen=True, eq=False, slots=True)
 class Freedom:
     """The freedom a body instance keeps relative to the world (see the module docstring).
 

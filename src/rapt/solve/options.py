@@ -14,10 +14,12 @@ ValueError: SolveOptions.starts must be at least 1, got 0
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import field, fields
+
+from rapt.records import record
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class IterationCaps:
     """Iteration caps of the numeric back end's Levenberg-Marquardt runs, one per use.
 
@@ -48,7 +50,7 @@ class IterationCaps:
                 raise ValueError(f"IterationCaps.{f.name} must be at least 1, got {value}")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class SolveOptions:
     """Options of `solve_source` / `solve_model` (the command line sets the first four).
 

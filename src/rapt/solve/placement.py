@@ -14,13 +14,14 @@ from __future__ import annotations
 
 import heapq
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
 from rapt.algebra import Coset, intersect
 from rapt.algebra.tolerance import Tolerance
 from rapt.network.graph import EYE, WORLD, Link, Network
+from rapt.records import record
 from rapt.reduce import Reduction
 
 
@@ -52,7 +53,7 @@ class LinkCosets:
         return hit[1]
 
 
-@dataclass
+@record
 class Placed:
     """Poses of the surviving nodes and how each was reached.
 

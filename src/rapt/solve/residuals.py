@@ -8,12 +8,12 @@ the face first where the kind wants it, and reads its parameters.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 
 from rapt.model import Model, Relation, RelationKind
 from rapt.model.model import Action
+from rapt.records import record
 from rapt.relations import ACTIONS, FIX_BODY_VARIANT, RELATIONS, Variant
 from rapt.relations.rigid import carried_residual, frames_residual
 
@@ -25,7 +25,7 @@ _EYE.flags.writeable = False
 _NO_PARAMS = np.zeros((1, 0))
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@record(frozen=True, eq=False, slots=True)
 class RelationGeometry:
     """A relation as its variant reads it: the variant, the two feature2body frames in the
     variant's order, whether that swapped the statement's a and b, and its parameters (1, k).

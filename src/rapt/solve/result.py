@@ -1,12 +1,13 @@
 """The result of solving: a placement per body instance, with freedom and provenance."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import field, fields
 from enum import Enum
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from rapt.records import record
 from rapt.solve.motions import Freedom
 
 if TYPE_CHECKING:
@@ -22,7 +23,7 @@ class Method(Enum):
     UNRESOLVED = "unresolved"  # neither could place it (residue); pose is only a guess
 
 
-@dataclass(frozen=True, eq=False, slots=True)
+@record(frozen=True, eq=False, slots=True)
 class Placement:
     """One body in one situation: its pose (body2world, 4x4, read-only), the freedom it
     keeps relative to the world (a structured `Freedom`: `freedom.describe()` is the sentence
@@ -70,14 +71,14 @@ def make_placement(body: str, situation: int, pose: np.ndarray, freedom: Freedom
     return _placement(body, situation, pose, freedom, method)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class SituationResult:
     index: int
     name: str
     bodies: dict[str, Placement]
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class RobotStep:
     """A robot in one situation (rapt.robot.stage): the chosen joints (rad; mm for a prismatic
     joint), near the previous situation's (whole turns kept), every solution offered there
@@ -95,7 +96,7 @@ class RobotStep:
     straight: bool
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class RobotJoints:
     """A robot's joints through the task: its model's name, its joints' names (rapt's and
     the robot description's), which are prismatic, the joints before situation 0, and a
@@ -109,7 +110,7 @@ class RobotJoints:
     steps: tuple[RobotStep, ...]
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class SolvedAmount:
     """An unknown amount as solved: `value` (mm or degrees, as its uses read it), `dof` (0
     fixed, 1 free), `fixed_by` the lines of the statements that fix it, `uses` the lines of
@@ -123,7 +124,7 @@ class SolvedAmount:
     unit: str
 
 
-@dataclass
+@record
 class Solution:
     situations: list[SituationResult]
     residue: list[str] = field(default_factory=list)     # what could not be finished, in words

@@ -1,7 +1,7 @@
 """From the reduced network to the Solution: place, measure freedom, check, hand on the residue."""
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
@@ -10,6 +10,7 @@ from rapt.diagnostics import Diagnostics, Span
 from rapt.diagnostics import codes as msg
 from rapt.model import Model
 from rapt.network.graph import WORLD, Network
+from rapt.records import record
 from rapt.reduce import Reduction
 from rapt.solve.batch_check import batched_violations, relation_misfit
 from rapt.diagnostics.figures import violation_text
@@ -41,7 +42,7 @@ def model_scale(model: Model) -> float:
     return max([1.0, m, *radii, *amounts])
 
 
-@dataclass
+@record
 class Residue:
     """What the symbolic stage could not finish."""
 

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -25,6 +24,7 @@ from rapt.diagnostics import Diagnostics, Severity, Span
 from rapt.diagnostics import codes as msg
 from rapt.diagnostics.figures import violation_text
 from rapt.model import Model
+from rapt.records import record
 from rapt.solve.batch_check import relation_misfit
 from rapt.solve.check import Key
 
@@ -33,7 +33,7 @@ __all__ = ["TaskTolerance", "task_tolerance", "report_misfit", "accepting_hint"]
 _SHOWN = 1e-9     # a misfit below this (mm, rad; relative to the task's size) is rounding
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class TaskTolerance:
     """`length` in mm and `angle` in rad within which relations are accepted."""
 

@@ -26,12 +26,13 @@ as indented text (the golden files in tests/data/parse/).
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
+from dataclasses import field
 from enum import Enum
 from typing import Iterable, Iterator, Protocol, Sequence, Union, overload
 
 from rapt.diagnostics import Span
 from rapt.diagnostics.core import packed_span, slice_bits
+from rapt.records import record
 from rapt.vocabulary import ActionKind, FeatureKind, RelationKind
 
 NO_SPAN = Span(0, 0, 0, 0)
@@ -39,19 +40,19 @@ NO_SPAN = Span(0, 0, 0, 0)
 _V2 = {"omit_default": True}
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class Name:
     text: str  # upper case
     span: Span
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class Number:
     value: float
     span: Span
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class Triple:
     x: float
     y: float
@@ -63,7 +64,7 @@ class Triple:
         return (self.x, self.y, self.z)
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class Str:
     """A string `'...'`: `value` is the text between the quotes, exactly as written."""
 
@@ -74,7 +75,7 @@ class Str:
 Vec = Union[Triple, Name]
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class Use:
     """A use of an amount, `k*W + c`: the amount's name, k and c with the signs folded in
     (`-W` is k = -1, `2*W - 3` is c = -3, `W` is k = 1, c = 0)."""
@@ -94,7 +95,7 @@ class GeometryKind(Enum):
     VECTOR = "VECTOR"
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class GeometryDef:
     """`NAME = POINT/ x, y, z` or `NAME = VECTOR/ x, y, z` (or another name)."""
 
@@ -105,7 +106,7 @@ class GeometryDef:
     text: str
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class FeatureRef:
     """`FEATURE OF BODY`."""
 
@@ -114,7 +115,7 @@ class FeatureRef:
     span: Span
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class FeatureDecl:
     """`NAME = KIND/ point[, direction][, radius][, REFDIR, refdir]` inside a BODY block.
 
@@ -197,7 +198,7 @@ class Features(Sequence[FeatureDecl]):
         return f"Features({self.nodes!r})"
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class BodyDecl:
     """`NAME = BODY/`, its features, `TERBOD`. `span` covers the whole block."""
 
@@ -209,7 +210,7 @@ class BodyDecl:
     text: str             # the header statement
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class RelationStmt:
     """A relation; for FIX_BODY `a` and `b` are None and `body` is set. `offset` is the
     distance after `, OFFSET,` (AGAINST and COPLANAR), None without one."""
@@ -264,7 +265,7 @@ class RelationLine:
         return f"RelationLine({self.parsed()!r})"
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class ActionStmt:
     """An action. For GRASP/RELEASE, `body` is the holder, `other` the first part and
     `more_parts` the parts after it (`GRASP / H, P1, P2, P3`)."""
@@ -284,7 +285,7 @@ class ActionStmt:
         return () if self.other is None else (self.other, *self.more_parts)
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class RobotDecl:
     """`NAME = ROBOT/ MODEL | 'file.urdf' [, TIP, 'link'] [, START, j1, ..., jn]`.
 
@@ -301,7 +302,7 @@ class RobotDecl:
     text: str
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class ToolStmt:
     """`TOOL / R, F OF B`: in every situation F's frame is robot R's flange frame."""
 
@@ -311,14 +312,14 @@ class ToolStmt:
     text: str
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class SituStmt:
     name: Name
     span: Span
     text: str
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class TolerStmt:
     """`TOLER/ length [, angle]`: mm, and degrees as written."""
 
@@ -328,7 +329,7 @@ class TolerStmt:
     text: str
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class AmountDef:
     """`NAME = AMOUNT/` (unknown: `value` None) or `NAME = AMOUNT/ number` (known)."""
 
@@ -338,7 +339,7 @@ class AmountDef:
     text: str
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class CopyDef:
     """`NAME = COPY/ SOURCE`: a new body with the source body's features."""
 
@@ -360,7 +361,7 @@ class Broke(Enum):
     TOLER = "toler"            # TOLER/: a TOLER statement all the same (a second one is a duplicate)
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class Broken:
     """A statement that did not parse (it has been reported), kept so that the model
     builder skips what depends on it instead of reporting it again as unknown.
@@ -377,7 +378,7 @@ Statement = Union[GeometryDef, BodyDecl, RelationStmt, ActionStmt, SituStmt, Rob
                   AmountDef, CopyDef, Broken]
 
 
-@dataclass(slots=True, unsafe_hash=True)
+@record(slots=True, unsafe_hash=True)
 class Program:
     statements: tuple[Statement, ...]
     fini: Span | None     # the FINI statement, if any

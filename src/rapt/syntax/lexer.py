@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
 from enum import Enum
 from typing import Callable, Iterator, NamedTuple, TypeVar
 
 from rapt.diagnostics import Diagnostics, Span
 from rapt.diagnostics import codes as msg
 from rapt.diagnostics.source import lines, without_bom
+from rapt.records import record
 
 T = TypeVar("T")
 RESERVED = frozenset({"OF", "PARLEL", "REFDIR", "TERBOD", "FINI"})
@@ -68,7 +68,7 @@ class Token(NamedTuple):
 _PUNCTUATION = frozenset({Tok.COMMA, Tok.SLASH, Tok.EQUALS, Tok.STAR, Tok.PLUS, Tok.MINUS})
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Statement:
     """A logical statement: its tokens (ending with an END token) and its text."""
 

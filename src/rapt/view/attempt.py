@@ -19,17 +19,18 @@ True
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Iterable, Sequence
 
 from rapt.diagnostics import Diagnostic, Diagnostics
 from rapt.model import Model
+from rapt.records import record
 from rapt.vocabulary import ActionKind
 from rapt.pipeline import SolveOptions, solve_model
 from rapt.solve.result import Solution
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Attempt:
     """`solution`: positions of the model without the relations on the `left_out` lines
     (None when even that has none); `named`: every line the errors name; `marked[k]`: the

@@ -14,12 +14,13 @@ owners one per vertex / segment / point.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from enum import Enum
 from typing import Iterable
 
 import numpy as np
 
+from rapt.records import record
 from rapt.view.meshes import DEFAULT_SEGMENTS, Geometry, lower
 from rapt.view.primitives import STYLE_COLOURS, Primitive, Style
 from rapt.view.scene import BodyDrawing, Scene
@@ -39,7 +40,7 @@ def _empty(*shape: int, dtype: type = float) -> np.ndarray:
     return np.zeros(shape, dtype=dtype)
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Batch:
     """One situation's share of one key: geometry in world coordinates and its owners."""
 
@@ -53,7 +54,7 @@ class Batch:
         return len(self.owners)
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Batched:
     keys: tuple[BatchKey, ...]                  # the trace order: every key some situation uses
     situations: tuple[dict[BatchKey, Batch], ...]
@@ -61,7 +62,7 @@ class Batched:
     owner_names: tuple[str, ...]
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class _Part:
     """A key's geometry in one frame, each element tagged with the feature it draws.
     For a mesh, `items` are vertices (and `faces` index them); else segments or points."""
@@ -92,7 +93,7 @@ def _add(parts: dict[BatchKey, _Part], g: Geometry, style: Style, colour: str, t
         part.count += len(items)
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class _Local:
     """A key's geometry for every body that has it, in body coordinates: `items` (n, ...),
     `owner` and `tag` (n,) with tag = owner * width + the feature's place in its drawing."""

@@ -10,13 +10,14 @@ The CLI only prints what `view_source` returns; tests and the benchmark call it 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 
 from rapt.diagnostics import Diagnostic, render_all
 from rapt.model import Model
 from rapt.diagnostics import codes as msg
 from rapt.pipeline import SolveOptions, solve_source
+from rapt.records import record
 from rapt.solve.result import Solution
 from rapt.view.attempt import best_attempt
 from rapt.view.arm import arm_extras
@@ -26,7 +27,7 @@ FORMATS = ("html", "glb")
 _NEEDS = {"html": ("plotly",), "glb": ("trimesh",)}
 
 
-@dataclass
+@record
 class ViewResult:
     code: int
     written: Path | None = None

@@ -18,17 +18,17 @@ translation along v.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 
+from rapt.records import record
 from rapt.solve.result import Placement
 from rapt.view.primitives import Arrow, Primitive, Segment, Style, TurnArrow
 
 _RANK_TOL = 1e-8       # singular values of the rotation part below this are zero (rad)
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class RotationAxis:
     """A rotation left free: about the line through `point` along the unit `direction`;
     `pitch` (mm per rad) is nonzero for a screw motion."""
@@ -38,7 +38,7 @@ class RotationAxis:
     pitch: float = 0.0
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class FreedomReading:
     """The motions left: independent rotation axes and orthonormal translation directions.
     len(rotations) + len(translations) is the dof."""

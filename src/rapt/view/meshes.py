@@ -13,11 +13,12 @@ Every shape lowers to a `Geometry` in the shape's own frame: a triangle mesh (ve
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Iterable
 
 import numpy as np
 
+from rapt.records import record
 from rapt.view.primitives import Arrow, Cylinder, Dot, Patch, Segment, Shape, TurnArrow
 
 DEFAULT_SEGMENTS = 16   # sides of a cylinder; a cone gets three quarters of them
@@ -30,7 +31,7 @@ for _a in (_EMPTY_V, _EMPTY_F, _EMPTY_S):
     _a.flags.writeable = False   # shared by every Geometry without that part
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Geometry:
     """What a writer draws of a shape: triangles, line segments and points."""
 

@@ -11,10 +11,11 @@ A shape is given in one frame: a body's own coordinates for the primitives of a
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
+
+from rapt.records import record
 
 
 class Style(Enum):
@@ -41,7 +42,7 @@ STYLE_COLOURS: dict[Style, str] = {
 }
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Cylinder:
     """A cylinder of `radius` from `start` to `end` (points, shape (3,)); `capped` closes its
     ends (a shaft), an open tube is a hole."""
@@ -63,7 +64,7 @@ class Cylinder:
         return out
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Patch:
     """A rectangle in the plane z = 0 of `patch2frame` (4x4), spanning [x0, x1] along its
     x axis and [y0, y1] along its y (the origin, the feature's point, inside it); its normal
@@ -77,7 +78,7 @@ class Patch:
     round: bool = False
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Segment:
     """A straight line from `start` to `end` (shape (3,) each)."""
 
@@ -85,14 +86,14 @@ class Segment:
     end: np.ndarray
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Dot:
     """A point, drawn as a marker of fixed screen size."""
 
     position: np.ndarray
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Arrow:
     """A line from `start` to `end` with a cone at `end` (and at `start` when `both_ends`):
     a translation left free, which goes both ways."""
@@ -103,7 +104,7 @@ class Arrow:
     both_ends: bool = False
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class TurnArrow:
     """Three quarters of a circle of `radius` about the line through `centre` along the
     unit `axis`, with a cone at its end: a rotation in the right-hand sense about axis."""
@@ -117,7 +118,7 @@ class TurnArrow:
 Shape = Cylinder | Patch | Segment | Dot | Arrow | TurnArrow
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Primitive:
     """A shape in a style; `feature` names the feature it draws (None for a frame axis, a
     glyph or an extra), so that a conflict can draw that feature in red."""

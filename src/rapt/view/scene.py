@@ -16,12 +16,13 @@ in without any change to the writers.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
 from typing import Mapping, Sequence
 
 import numpy as np
 
 from rapt.model import Model
+from rapt.records import record
 from rapt.solve.motions import Freedom
 from rapt.solve.result import Method, Placement, Solution
 from rapt.solve.solver import model_scale
@@ -34,7 +35,7 @@ PALETTE = ("#4e79a7", "#f28e2b", "#59a14f", "#b07aa1", "#76b7b2", "#edc948", "#9
            "#ff9da7", "#8cd17d", "#a0cbe8", "#bab0ac", "#86bcb6")
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class BodyDrawing:
     """A body's primitives in its own coordinates, its colour, its size (mm) and its centre
     (the middle of its features' points, body coordinates, shape (3,))."""
@@ -46,7 +47,7 @@ class BodyDrawing:
     centre: np.ndarray
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class BodyState:
     """A body in one situation: its pose (body2world, 4x4), what is left of its freedom,
     and the glyphs that draw that freedom (world coordinates)."""
@@ -59,7 +60,7 @@ class BodyState:
     glyphs: tuple[Primitive, ...] = ()
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Extra:
     """Primitives another part adds to one situation, in world coordinates: a robot arm.
     `owner` is the name its hover text starts with; `colour` is '#rrggbb'."""
@@ -70,7 +71,7 @@ class Extra:
     hover: str
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class SituationScene:
     """One situation: every body's state, in the order of `Scene.bodies`; the features
     drawn in red, as (body, feature) pairs (feature None: the whole body); extras."""
@@ -82,7 +83,7 @@ class SituationScene:
     extras: tuple[Extra, ...] = ()
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Scene:
     """Everything a writer needs. `notice` is shown prominently (a best attempt says so),
     `diagnostics` is the rendered text of the program's diagnostics (may be empty)."""

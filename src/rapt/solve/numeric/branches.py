@@ -15,11 +15,11 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
 from rapt.algebra import transforms as tf
+from rapt.records import record
 from rapt.solve.check import Key
 from rapt.solve.numeric.buildup import build_up
 from rapt.solve.numeric.enumerate import Enumeration
@@ -37,7 +37,7 @@ MAX_COMBINATIONS = 4096
 BUILD_UPS = 3             # build-ups tried (each on fresh random starts) before a group is given up   # combinations of branches enumerated before the nearest are kept
 
 
-@dataclass
+@record
 class Branch:
     """One solution of a group: its fit, the poses of its instances, and its distance to
     the reference (set by `order_branches`)."""
@@ -48,7 +48,7 @@ class Branch:
     singular: bool = False     # an isolated solution with first-order motion (a toggle): dof 0
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class GroupResult:
     """The branches found (the seed's first), the best fit (for a conflict report), and
     whether `branches` are all the group's solutions by a complete method."""

@@ -15,11 +15,11 @@ polynomial form, or more paths than `MAX_PATHS`).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
 from rapt.algebra import Coset
+from rapt.records import record
 from rapt.solve.numeric.grouping import Group
 from rapt.solve.numeric.homotopy import track
 from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
@@ -34,7 +34,7 @@ SAME_ROOT = 1e-4           # two polished roots closer than this (mm / L, rad) a
 #                            double root is polished only to about the square root of rounding)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Enumeration:
     """The real solutions found (fits on the group's system, distinct), whether every path
     was tracked to its end (complete), and the paths tracked."""

@@ -8,12 +8,13 @@ unknown are left for the final check of the settled placement.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
 from rapt.model import Model
 from rapt.network.graph import WORLD, Network
+from rapt.records import record
 from rapt.reduce import Reduction
 from rapt.solve.check import Key, Term
 from rapt.solve.jacobians import linearize
@@ -21,7 +22,7 @@ from rapt.solve.numeric.system import Follow, System
 from rapt.solve.result import Solution
 
 
-@dataclass
+@record
 class Group:
     """Unknown roots connected through statements, with their system."""
 
@@ -32,7 +33,7 @@ class Group:
     settled: set[Key] = field(default_factory=set)   # placed by the symbolic stage, free to move
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Grouping:
     groups: list[Group]
     fixed_terms: list[Term]            # statements among settled bodies only

@@ -17,10 +17,11 @@ Jacobian is singular, is singular.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from itertools import product
 
 import numpy as np
+
+from rapt.records import record
 
 __all__ = ["Endpoints", "track", "start_roots"]
 
@@ -32,7 +33,7 @@ MIN_STEP = 1e-9       # a path whose step falls below this has failed
 MAX_STEPS = 2000
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Endpoints:
     """Where every path ended: the points (k, n) of the paths that reached t = 1 at a
     finite root, and how many paths failed (neither finite nor diverged: then the

@@ -10,17 +10,17 @@ crawl along a valley), so a failed start costs little.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
+from rapt.records import record
 from rapt.solve.numeric.system import Matrix, System
 from rapt.solve.numeric.tolerances import ACCEPT_TOL, DENSE_MAX, accept_tol
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Fit:
     """Where a run ended: the roots, the scaled residual (m,) and Jacobian there."""
 

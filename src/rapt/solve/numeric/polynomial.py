@@ -16,11 +16,11 @@ in the group: no polynomial form here).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
 from rapt.algebra import Coset, SubgroupKind
+from rapt.records import record
 from rapt.solve.jacobians import Linear
 from rapt.solve.numeric.grouping import Group
 
@@ -32,7 +32,7 @@ _ROT = {K.E: 0, K.TU: 0, K.TP: 0, K.T: 0, K.R: 1, K.C: 1, K.G: 1, K.X: 1, K.S: 3
 _TRANS = {K.E: 0, K.TU: 1, K.TP: 2, K.T: 3, K.R: 0, K.C: 1, K.G: 2, K.X: 3, K.S: 0, K.D: 3}
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Placing:
     """How root `col` is placed: from `parent` (a column, or -1 with `parent_pose` fixed)
     through the coset `coset` (None: a free pose), its parameters from `start` on."""
@@ -80,7 +80,7 @@ def _rot_quat(q: np.ndarray) -> np.ndarray:
     return R
 
 
-@dataclass
+@record
 class Formulation:
     """The unknowns (n) of a group's closure: how each root is placed, which unknowns are
     unit pairs or quaternions, the statements as quadratic forms in pose entries."""
@@ -215,7 +215,7 @@ def quadratic_form(lin: Linear, ids: Sequence[int], fixed: Sequence[np.ndarray |
     return c, g, H
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Form:
     """A statement as a quadratic form: the root columns and instance2root of its moving
     keys, and the form's c (m,), g (m, 12 k), H (m, 12 k, 12 k), rows scaled to the system's."""
