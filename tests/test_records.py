@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import rapt
-from rapt.records import record
+from rapt.records import PLAIN, record
 
 SHAPES: list[dict[str, bool]] = [
     {}, {"frozen": True}, {"frozen": True, "slots": True}, {"slots": True}, {"eq": False},
@@ -212,6 +212,7 @@ def _rapt_records() -> list[type]:
     return list(found.values())
 
 
+@pytest.mark.skipif(PLAIN, reason="RAPT_PLAIN_RECORDS: every record is a plain dataclass")
 def test_every_record_of_rapt_has_what_dataclass_would_give_it() -> None:
     classes = _rapt_records()
     assert len(classes) > 100
