@@ -54,6 +54,17 @@ def _body(deco: Any) -> type:
     return Part
 
 
+def _bare(deco: Any) -> type:
+    @deco
+    class Part:
+        name: str
+        size: float = 1.5
+        tags: list[str] = dataclasses.field(default_factory=list, hash=False)
+        note: str = dataclasses.field(default="", repr=False, compare=False)
+        cached: int = dataclasses.field(default=0, init=False, repr=False, compare=False)
+    return Part
+
+
 def _instances(cls: type, init: bool) -> tuple[Any, Any, Any]:
     if not init:
         objs = [object.__new__(cls) for _ in range(3)]
@@ -79,11 +90,12 @@ def _behaviour(cls: type, params: dict[str, bool]) -> dict[str, Any]:
         "hashable": cls.__hash__ is not None,
         "slots": hasattr(cls, "__slots__"),
         "is_dataclass": dataclasses.is_dataclass(cls),
+        "doc": _named(cls.__doc__ or "", cls),
         "params": {k: getattr(cls.__dataclass_params__, k)  # type: ignore[attr-defined]
                    for k in ("init", "repr", "eq", "unsafe_hash", "frozen")},
     }
     if init:
-        out["signature"] = [(p.name, p.kind, repr(p.default))
+        out["signature"] = [(p.name, p.kind, repr(p.default), p.annotation)
                             for p in inspect.signature(cls).parameters.values()]
         fresh = cls("c")
         out["factory_fresh"] = fresh.tags == [] and fresh.tags is not cls("c").tags
@@ -115,9 +127,10 @@ def _behaviour(cls: type, params: dict[str, bool]) -> dict[str, Any]:
     return out
 
 
+@pytest.mark.parametrize("body", [_body, _bare], ids=["documented", "bare"])
 @pytest.mark.parametrize("params", SHAPES, ids=lambda p: ",".join(p) or "default")
-def test_a_record_behaves_as_the_dataclass(params: dict[str, bool]) -> None:
-    plain, fast = _pair(_body, **params)
+def test_a_record_behaves_as_the_dataclass(params: dict[str, bool], body: Any) -> None:
+    plain, fast = _pair(body, **params)
     assert _behaviour(fast, params) == _behaviour(plain, params)
 
 

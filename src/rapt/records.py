@@ -22,6 +22,7 @@ pickling, `replace`, inheritance). Only the arguments rapt uses are taken (no `o
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import os
 import reprlib
 from collections.abc import Callable
@@ -82,6 +83,12 @@ def _build(cls: T, init: bool, repr_: bool, eq: bool, frozen: bool, unsafe_hash:
     # otherwise refuse to make this (as it is told, non-frozen) class from them
     thawed = [p for p in (b.__dict__.get("__dataclass_params__") for b in cls.__mro__[1:])
               if p is not None and p.frozen]
+    # A class without a docstring gets dataclass's (its name and __init__'s signature),
+    # written once __init__ is there: asked before, inspect would parse object's text
+    # signature and compile the tokenizer's expressions (tens of ms at the first class).
+    undocumented = not cls.__doc__
+    if undocumented:
+        cls.__doc__ = "-"
     for p in thawed:
         p.frozen = False
     try:
@@ -106,6 +113,11 @@ def _build(cls: T, init: bool, repr_: bool, eq: bool, frozen: bool, unsafe_hash:
         c.__setattr__, c.__delattr__ = _named(c, "__setattr__", setter), _named(c, "__delattr__", deleter)
         if slots:
             c.__getstate__, c.__setstate__ = _frozen_getstate, _frozen_setstate
+    if undocumented:
+        try:
+            c.__doc__ = c.__name__ + str(inspect.signature(c)).replace(" -> None", "")
+        except (TypeError, ValueError):
+            c.__doc__ = ""
     params = c.__dataclass_params__          # made for this class: say what it has
     params.init, params.repr, params.eq, params.unsafe_hash, params.frozen = init, repr_, eq, unsafe_hash, frozen
     c.__record__ = True
@@ -170,7 +182,9 @@ def _compiled_init(cls: type, fields: tuple[dataclasses.Field[Any], ...], frozen
     text = _init_source(fields, frozen, hasattr(cls, "__post_init__"), env)
     scope: dict[str, Any] = {}
     exec("def __make(" + ", ".join(env) + "):\n" + text + " return __init__\n", {}, scope)  # noqa: S102
-    return _named(cls, "__init__", scope["__make"](**env))
+    fn = scope["__make"](**env)
+    fn.__annotations__ = {f.name: f.type for f in fields if f.init} | {"return": None}
+    return _named(cls, "__init__", fn)
 
 
 def _init_source(fields: tuple[dataclasses.Field[Any], ...], frozen: bool, post_init: bool,
