@@ -7,7 +7,9 @@ For each workload and N it runs, alternately (before, after, before, after, ...)
 worker (bench/rapt_api_worker.py: `solve_source` in a fresh process of that interpreter,
 its timing dict) and `rapt solve FILE --format json` as a whole process. Each pair is run
 back to back, so a drift of the machine's speed touches both alike; the table gives each
-side's median and the median of the after/before ratios of the pairs. Both sides check
+side's median and the median of the after/before ratios of the pairs; `cpu` is the API
+call's process CPU time and `cli cpu` the whole command's (user + system), which a
+shared machine's load moves far less than wall time. Both sides check
 their answers against the known poses (a wrong answer is reported, not timed). Nothing
 asserts on time. Writes bench/out/compare.txt and compare.json.
 """
@@ -36,7 +38,7 @@ def _api(python: str, workload: str, n: int, timeout: float) -> dict:
     if res.get("status") != "ok":
         return {"status": res.get("status", "error"), "note": res.get("note", "")}
     t = res["timings"][0]
-    return {"status": "ok", **{k: t[k] for k in FIGURES}}
+    return {"status": "ok", **{k: t[k] for k in FIGURES}, "cpu": res["cpu_times"][0]}
 
 
 def _cli(python: str, path: str, timeout: float) -> dict:
@@ -44,7 +46,7 @@ def _cli(python: str, path: str, timeout: float) -> dict:
     r = H.run_child([exe, "solve", path, "--format", "json"], timeout)
     if r["timed_out"] or r["rc"] != 0:
         return {"status": "error", "note": f"exit {r['rc']}"}
-    return {"status": "ok", "wall": r["wall"], "maxrss_kib": r["maxrss_kib"]}
+    return {"status": "ok", "wall": r["wall"], "cpu": r["cpu"], "maxrss_kib": r["maxrss_kib"]}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -98,12 +100,19 @@ def _line(c: dict) -> str:
         ma = _median([f[k] for _, f in ok])
         ratio = _median([f[k] / b[k] for b, f in ok if b[k] > 0])
         parts.append(f"{k[:-2]} {H.fmt_t(mb)} -> {H.fmt_t(ma)} ({ratio:.3f})" if ratio else f"{k[:-2]} -")
+    if ok:
+        parts.append(_pair_figure("cpu", ok, "cpu"))
     cli = [(b, f) for b, f in zip(c["cli_before"], c["cli_after"]) if b["status"] == "ok" and f["status"] == "ok"]
     if cli:
-        parts.append(f"cli {H.fmt_t(_median([b['wall'] for b, _ in cli]))} -> "
-                     f"{H.fmt_t(_median([f['wall'] for _, f in cli]))} "
-                     f"({_median([f['wall'] / b['wall'] for b, f in cli]):.3f})")
+        parts.append(_pair_figure("cli", cli, "wall"))
+        parts.append(_pair_figure("cli cpu", cli, "cpu"))
     return " | ".join(parts)
+
+
+def _pair_figure(label: str, pairs: list[tuple[dict, dict]], key: str) -> str:
+    """Both sides' medians of `key` and the median of the pairs' after/before ratios."""
+    return (f"{label} {H.fmt_t(_median([b[key] for b, _ in pairs]))} -> {H.fmt_t(_median([f[key] for _, f in pairs]))} "
+            f"({_median([f[key] / b[key] for b, f in pairs if b[key] > 0]):.3f})")
 
 
 if __name__ == "__main__":

@@ -42,7 +42,7 @@ SLOT = 40.0     # tree slot offset (+-SLOT, +-SLOT)
 BRICK_L = 40.0  # brick pitch along x (holes/pins at +-BRICK_L/4)
 BRICK_T = 8.0   # brick thickness
 
-WORKLOADS = ("stack-free", "stack-locked", "stack-side", "tree", "grid")
+WORKLOADS = ("stack-free", "stack-locked", "stack-side", "tree", "grid", "wall", "restated")
 DEFAULT_WORKLOADS = ("stack-free", "stack-locked", "tree", "grid")
 
 
@@ -297,6 +297,66 @@ def grid(n: int) -> Workload:
     return Workload("grid", len(bodies), bodies, ["BASE"], rels, poses, dof, {"width": w, "rows": rows})
 
 
+def wall(n: int, width: int = 316) -> Workload:
+    """A wide brick wall in running bond on a fixed BASE: rows of `width` and `width - 1`
+    bricks in turn (row r at z = r * BRICK_T, odd rows shifted by half a brick). A brick
+    above row 0 rests on the two below it as in `grid` (AGAINST both, FITS one pin of
+    each), so its second AGAINST is implied by the rest: one redundant statement for
+    nearly every body, the case whose bookkeeping was once quadratic. An even row's end
+    brick has one brick below; its outer hole goes on a pin of BASE's end post."""
+    if n < 2:
+        raise ValueError("wall needs n >= 2 (BASE and one brick)")
+    q = BRICK_L / 4
+    bricks = n - 1
+    rows: list[int] = []
+    while bricks > 0:
+        k = min(width - (len(rows) % 2), bricks)
+        rows.append(k)
+        bricks -= k
+    base = Body("BASE")
+    base.add("TOP", "FACE", (0, 0, 0), (0, 0, 1))
+    for j in range(rows[0]):
+        x = j * BRICK_L
+        base.add(f"P{j}L", "SHAFT", (x - q, 0, 0), (0, 0, 1), R_SHAFT)
+        base.add(f"P{j}R", "SHAFT", (x + q, 0, 0), (0, 0, 1), R_SHAFT)
+    for r in range(2, len(rows), 2):       # the end posts' pins, one pair per even row
+        base.add(f"E{r}L", "SHAFT", (-q, 0, r * BRICK_T), (0, 0, 1), R_SHAFT)
+        base.add(f"E{r}R", "SHAFT", ((width - 1) * BRICK_L + q, 0, r * BRICK_T), (0, 0, 1), R_SHAFT)
+    bodies = [base]
+    poses = {"BASE": np.eye(4)}
+    rels: list[Relation] = []
+    for r, k in enumerate(rows):
+        for j in range(k):
+            name = f"W{r}_{j}"
+            bodies.append(_brick_body(name))
+            poses[name] = translation((j + (r % 2) / 2) * BRICK_L, 0, r * BRICK_T)
+            if r == 0:
+                rels.append(Relation("AGAINST", (name, "BOT"), ("BASE", "TOP")))
+                rels.append(Relation("FITS", (name, "HL"), ("BASE", f"P{j}L")))
+                rels.append(Relation("FITS", (name, "HR"), ("BASE", f"P{j}R")))
+                continue
+            if r % 2:       # between bricks j and j + 1 below
+                left, right = f"W{r-1}_{j}", f"W{r-1}_{j+1}"
+            else:           # between j - 1 and j below; at an end, the post and one brick
+                left = f"W{r-1}_{j-1}" if j > 0 else "BASE"
+                right = f"W{r-1}_{j}" if j < rows[r - 1] else "BASE"
+            for below in (left, right):
+                if below != "BASE":
+                    rels.append(Relation("AGAINST", (name, "BOT"), (below, "TOP")))
+            rels.append(Relation("FITS", (name, "HL"), (left, "PR" if left != "BASE" else f"E{r}L")))
+            rels.append(Relation("FITS", (name, "HR"), (right, "PL" if right != "BASE" else f"E{r}R")))
+    dof = {b.name: 0 for b in bodies}
+    return Workload("wall", len(bodies), bodies, ["BASE"], rels, poses, dof, {"width": width, "rows": rows})
+
+
+def restated(n: int) -> Workload:
+    """`tree` with every relation stated twice: n - 1 redundant repeats (another case the
+    bookkeeping of redundancy must keep linear)."""
+    w = tree(n)
+    rels = [r for rel in w.relations for r in (rel, rel)]
+    return Workload("restated", w.n, w.bodies, w.fixed, rels, w.poses, w.dof, w.params)
+
+
 # --------------------------------------------------------------------------- registry
 
 GENERATORS: dict[str, Callable[[int], Workload]] = {
@@ -305,6 +365,8 @@ GENERATORS: dict[str, Callable[[int], Workload]] = {
     "stack-side": lambda n: stack(n, "side"),
     "tree": tree,
     "grid": grid,
+    "wall": wall,
+    "restated": restated,
 }
 
 

@@ -6,11 +6,11 @@ compiles each with its own `exec`: about 1 ms a frozen class. rapt defines some 
 dataclasses on the way to `rapt solve`, and compiling them was the largest part of the
 command's start-up. `record` takes the same arguments and lets `dataclass` itself collect
 the fields, make the slots and set `__match_args__` (called with `init=False, repr=False,
-eq=False, frozen=False`); then it compiles `__init__` alone, from the text dataclass
-writes (its arguments are the fields' names, and it runs for every instance), and gives
-the others as closures over the field names, made without compiling: equality and hash
-compare the same tuples of field values, read by `operator.attrgetter` in C; the frozen
-`__setattr__`/`__delattr__` and `__repr__` are dataclass's, word for word in behaviour.
+eq=False, frozen=False`). Then it compiles `__init__` from the text dataclass writes (its
+arguments are the fields' names, and it runs for every instance); `__eq__` and `__hash__`
+are dataclass's text too, compiled when first called (most classes never compare or
+hash); `__repr__` and the frozen `__setattr__`/`__delattr__` are closures over the field
+names, made without compiling, with dataclass's behaviour.
 
 The reference is `dataclasses.dataclass`: with `RAPT_PLAIN_RECORDS=1` in the environment
 every `record` is one, and tests/test_records.py builds classes of every shape both ways
@@ -26,7 +26,6 @@ import inspect
 import os
 import reprlib
 from collections.abc import Callable
-from operator import attrgetter
 from typing import Any, TypeVar, dataclass_transform, overload
 
 __all__ = ["record", "PLAIN"]
@@ -102,10 +101,10 @@ def _build(cls: T, init: bool, repr_: bool, eq: bool, frozen: bool, unsafe_hash:
     if repr_ and "__repr__" not in own:
         c.__repr__ = _named(c, "__repr__", _repr_of(tuple(f.name for f in fields if f.repr)))
     if eq and "__eq__" not in own:
-        c.__eq__ = _named(c, "__eq__", _eq_of(tuple(f.name for f in fields if f.compare)))
+        c.__eq__ = _on_first_call(c, "__eq__", _eq_source(tuple(f.name for f in fields if f.compare)))
     if unsafe_hash or (eq and frozen and not explicit_hash):
         key = tuple(f.name for f in fields if (f.compare if f.hash is None else f.hash))
-        c.__hash__ = _named(c, "__hash__", _hash_of(key))
+        c.__hash__ = _on_first_call(c, "__hash__", _hash_source(key))
     elif eq and not explicit_hash:
         c.__hash__ = None            # mutable and compared by value: unhashable, as dataclass makes it
     if frozen:
@@ -129,14 +128,6 @@ def _named(cls: type, name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
     return fn
 
 
-def _values_of(names: tuple[str, ...]) -> Callable[[Any], tuple[Any, ...]]:
-    """The fields' values as a tuple, read in C (attrgetter of one name gives no tuple)."""
-    if not names:
-        return lambda obj: ()
-    get = attrgetter(*names)
-    return (lambda obj: (get(obj),)) if len(names) == 1 else get
-
-
 def _repr_of(names: tuple[str, ...]) -> Callable[[Any], str]:
     def __repr__(self: Any) -> str:
         inner = ", ".join(f"{n}={getattr(self, n)!r}" for n in names)
@@ -144,22 +135,36 @@ def _repr_of(names: tuple[str, ...]) -> Callable[[Any], str]:
     return reprlib.recursive_repr()(__repr__)
 
 
-def _eq_of(names: tuple[str, ...]) -> Callable[[Any, object], Any]:
-    values = _values_of(names)
-
-    def __eq__(self: Any, other: object) -> Any:
-        if other.__class__ is self.__class__:
-            return values(self) == values(other)
-        return NotImplemented
-    return __eq__
+def _tuple(owner: str, names: tuple[str, ...]) -> str:
+    return "(" + "".join(f"{owner}.{n}, " for n in names) + ")"
 
 
-def _hash_of(names: tuple[str, ...]) -> Callable[[Any], int]:
-    values = _values_of(names)
+def _eq_source(names: tuple[str, ...]) -> str:
+    """dataclass's __eq__ (Python 3.11): the compared fields as tuples, same class only."""
+    return (" def __eq__(self, other):\n  if other.__class__ is self.__class__:\n"
+            f"   return {_tuple('self', names)} == {_tuple('other', names)}\n  return NotImplemented\n")
 
-    def __hash__(self: Any) -> int:
-        return hash(values(self))
-    return __hash__
+
+def _hash_source(names: tuple[str, ...]) -> str:
+    return f" def __hash__(self):\n  return hash({_tuple('self', names)})\n"
+
+
+def _compiled(cls: type, name: str, text: str, env: dict[str, Any]) -> Callable[..., Any]:
+    """The method `name` of `cls` from its text (one `def` at one space's indent)."""
+    scope: dict[str, Any] = {}
+    exec("def __make(" + ", ".join(env) + "):\n" + text + f" return {name}\n", {}, scope)  # noqa: S102
+    return _named(cls, name, scope["__make"](**env))
+
+
+def _on_first_call(cls: type, name: str, text: str) -> Callable[..., Any]:
+    """A stand-in for the method `name` that, when first called, compiles it from `text`,
+    puts it on `cls` in its own place and runs it: most classes never compare or hash,
+    and those that do then run dataclass's own code."""
+    def first(self: Any, *args: Any) -> Any:
+        method = _compiled(cls, name, text, {})
+        setattr(cls, name, method)
+        return method(self, *args)
+    return _named(cls, name, first)
 
 
 def _frozen_of(cls: Any, names: frozenset[str]) -> tuple[Callable[..., None], Callable[..., None]]:
@@ -179,12 +184,9 @@ def _compiled_init(cls: type, fields: tuple[dataclasses.Field[Any], ...], frozen
     """`__init__`, compiled from its text as dataclass writes it (the one method whose
     arguments are the fields' own names, and that runs for every instance)."""
     env: dict[str, Any] = {"__object": object, "__factory": _FACTORY}
-    text = _init_source(fields, frozen, hasattr(cls, "__post_init__"), env)
-    scope: dict[str, Any] = {}
-    exec("def __make(" + ", ".join(env) + "):\n" + text + " return __init__\n", {}, scope)  # noqa: S102
-    fn = scope["__make"](**env)
+    fn = _compiled(cls, "__init__", _init_source(fields, frozen, hasattr(cls, "__post_init__"), env), env)
     fn.__annotations__ = {f.name: f.type for f in fields if f.init} | {"return": None}
-    return _named(cls, "__init__", fn)
+    return fn
 
 
 def _init_source(fields: tuple[dataclasses.Field[Any], ...], frozen: bool, post_init: bool,

@@ -159,7 +159,7 @@ def assert_same_reduction(p: Run, f: Run) -> None:
     assert [(c.message, c.sources) for c in p.red.conflicts] == [(c.message, c.sources) for c in f.red.conflicts]
     for c, d in zip(p.red.conflicts, f.red.conflicts):
         assert c.violation == pytest.approx(d.violation, rel=1e-9, abs=atol)
-    assert p.red.state.redundant == f.red.state.redundant
+    assert list(p.red.state.redundant) == list(f.red.state.redundant)
     assert [(d.code, d.message) for d in p.diags.items] == [(d.code, d.message) for d in f.diags.items]
     for rule in ("solution", "merge", "chain"):
         assert p.red.counts[rule] == f.red.counts[rule], rule

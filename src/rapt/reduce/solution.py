@@ -52,7 +52,7 @@ def _single_relation(prov: Provenance) -> Source | None:
 def _warn_redundant(st: State, prov: Provenance) -> None:
     src = _single_relation(prov)
     if src is not None and src not in st.redundant:
-        st.redundant.append(src)
+        st.redundant[src] = None
         st.diags.warning(msg.REDUNDANT, Span.at(src.line, src.column), statement=src.text)
 
 

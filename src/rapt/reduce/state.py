@@ -52,7 +52,9 @@ class State:
     # decides which of several equal results, or which of two conflicts, comes out)
     changed: dict[Link, None] = field(default_factory=dict)
     conflicts: list[Conflict] = field(default_factory=list)
-    redundant: list[Source] = field(default_factory=list)
+    # the statements found redundant, in the order found (a dict as an ordered set: a
+    # list searched at every warning made programs full of repeats quadratic)
+    redundant: dict[Source, None] = field(default_factory=dict)
     counts: Counter[str] = field(default_factory=Counter)
 
     def intersect(self, c1: Coset, c2: Coset) -> Intersection:
