@@ -301,9 +301,11 @@ def wall(n: int, width: int = 316) -> Workload:
     """A wide brick wall in running bond on a fixed BASE: rows of `width` and `width - 1`
     bricks in turn (row r at z = r * BRICK_T, odd rows shifted by half a brick). A brick
     above row 0 rests on the two below it as in `grid` (AGAINST both, FITS one pin of
-    each), so its second AGAINST is implied by the rest: one redundant statement for
-    nearly every body, the case whose bookkeeping was once quadratic. An even row's end
-    brick has one brick below; its outer hole goes on a pin of BASE's end post."""
+    each), so its second AGAINST is implied by the rest. rapt does not report it: the
+    symbolic rules see redundancy link by link, and this AGAINST is implied only around
+    the cycle its link is on (README: what does not work yet). Closed loops everywhere, 316 bodies a row.
+    An even row's end brick has one brick below; its outer hole goes on a pin of BASE's
+    end post."""
     if n < 2:
         raise ValueError("wall needs n >= 2 (BASE and one brick)")
     q = BRICK_L / 4
