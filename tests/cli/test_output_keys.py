@@ -10,8 +10,8 @@ from pathlib import Path
 from rapt.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
-KEYS = ["situations", "diagnostics", "timing", "residue", "branches", "branch", "branches_complete", "actions",
-        "amounts", "robots"]
+KEYS = ["situations", "diagnostics", "timing", "residue", "branches", "branch", "branches_complete", "assembly_modes",
+        "actions", "amounts", "robots"]
 
 
 def run(*argv: str) -> tuple[int, str, str]:

@@ -32,6 +32,7 @@ Optional keys (present only where known for certain):
 """
 from __future__ import annotations
 
+import math
 from typing import Any
 
 Pose = list[list[float]]
@@ -60,6 +61,20 @@ def _rz180(x: float, y: float, z: float) -> Pose:
 
 
 I: Pose = _t(0.0, 0.0, 0.0)
+
+
+def _turn_about(cx: float, cy: float, frm: tuple[float, float], to: tuple[float, float]) -> Pose:
+    """The turn about the z axis through (cx, cy) that takes the direction `frm` to `to`."""
+    a = math.atan2(to[1], to[0]) - math.atan2(frm[1], frm[0])
+    c, s = math.cos(a), math.sin(a)
+    return [[c, -s, 0.0, cx - c * cx + s * cy], [s, c, 0.0, cy - s * cx - c * cy], [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0]]
+
+
+# the four-bar's second assembly mode: the coupler's far pin (36, 28) mirrored in the line
+# from the crank pin (6, 8) to the rocker's ground pin (40, 0): a + 2 (d.u) u - d with a = (6, 8),
+# d = (30, 20) and u = (34, -8) / |(34, -8)| (its square 1220): (23.934, -23.279)
+_FB_M = (6.0 + 2 * (30 * 34 - 20 * 8) / 1220 * 34 - 30, 8.0 + 2 * (30 * 34 - 20 * 8) / 1220 * -8 - 20)
 
 
 def _all(situations: range | list[int], body: str, value: Any) -> dict[tuple[int, str], Any]:
@@ -290,6 +305,24 @@ KNOWN_ANSWERS: dict[str, dict[str, Any]] = {
         "notes": "On the plate (z=10) only a turn about z is left; the pin (body +y) must be "
                  "parallel to the fence (x=0): turn 0 or 180 degrees. Pin axis at x=r=5: "
                  "t_x=0 (turn 0) or 10 (turn 180). Corner on the stop: t_y=50.",
+    },
+    "examples/four_bar.rapt": {
+        "exit": 0,
+        "dof": {(0, "BASE"): 0, (0, "CRANK"): 1, (0, "COUPLER"): 1, (0, "ROCKER"): 1},
+        "poses": {(0, "BASE"): I},
+        "branches": 2,
+        "codes": ["redundant"],
+        "branch_poses": {
+            (0, "CRANK"): [I],
+            (0, "COUPLER"): [I, _turn_about(6.0, 8.0, (30.0, 20.0), (_FB_M[0] - 6.0, _FB_M[1] - 8.0))],
+            (0, "ROCKER"): [I, _turn_about(40.0, 0.0, (-4.0, 28.0), (_FB_M[0] - 40.0, _FB_M[1]))],
+        },
+        "conflict_lines": [],
+        "notes": "Drawn assembled: branch 0 is every link at its declared frame. With the crank "
+                 "held, the coupler (about (6, 8)) and rocker (about (40, 0)) meet at (36, 28) "
+                 "or at its mirror image in the line from (6, 8) to (40, 0): the second "
+                 "assembly mode. The loop keeps 1 dof (shared). A planar loop closes its "
+                 "plane twice: one AGAINST is redundant.",
     },
     "examples/coplanar_align.rapt": {
         "exit": 0,

@@ -1,7 +1,7 @@
 """`rapt solve --format json`: the object LANGUAGE.md specifies, plus added keys.
 
 Added: per body "method" (symbolic, numeric, unresolved); top level "timing" (seconds),
-"residue", "branches", "branch", "branches_complete", "actions", "amounts" and "robots",
+"residue", "branches", "branch", "branches_complete", "assembly_modes", "actions", "amounts" and "robots",
 each present in every output (docs/language.md says what each holds); per robot
 "ros_joints", "start_deg", and per situation "motion" and "flange_pose".
 """
@@ -64,6 +64,7 @@ def _after_situations(solved: "Solved") -> dict[str, Any]:
         "branches": 0 if sol is None else sol.branches,
         "branch": None if sol is None else sol.branch,
         "branches_complete": False if sol is None else sol.branches_complete,
+        "assembly_modes": False if sol is None else sol.assembly_modes,
         "actions": [] if sol is None else [
             {"line": a.line, "kind": a.kind, "body": a.body, "amount": a.amount, "unit": a.unit}
             for a in sol.actions],

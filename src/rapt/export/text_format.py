@@ -101,7 +101,9 @@ def to_text(solved: "Solved", *, explain: str | None = None) -> str:
         lines.append("")
     if sol.branches > 1:
         count = f"{sol.branches}" if sol.branches_complete else f"at least {sol.branches}"
-        lines.append(f"{count} discrete solutions; showing branch {sol.branch} (pick another with --branch K)")
+        what = "branches (assembly modes of the loops that still move, or discrete solutions)" \
+            if sol.assembly_modes else "discrete solutions"
+        lines.append(f"{count} {what}; showing branch {sol.branch} (pick another with --branch K)")
     elif not sol.branches_complete and sol.complete and _searched(sol):
         lines.append("1 solution found by the numeric search; others are not excluded")
     if sol.residue:

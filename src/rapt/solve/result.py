@@ -134,6 +134,9 @@ class Solution:
     # True only when `branches` is the count of every solution, by a method that proves it
     # (the symbolic rules with no cycle left, today); False where a search found them
     branches_complete: bool = False
+    # True where some of the branches are assembly modes: the configurations of a linkage
+    # that still moves, at the input where it was found (rapt.solve.numeric.modes)
+    assembly_modes: bool = False
     actions: list["ActionAmount"] = field(default_factory=list)   # the amount of every action, in order
     robots: dict[str, RobotJoints] = field(default_factory=dict)  # by robot name (the robot stage)
     amounts: dict[str, SolvedAmount] = field(default_factory=dict)  # the unknown amounts, solved

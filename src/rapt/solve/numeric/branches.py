@@ -50,12 +50,14 @@ class Branch:
 
 @record(frozen=True, eq=False)
 class GroupResult:
-    """The branches found (the seed's first), the best fit (for a conflict report), and
-    whether `branches` are all the group's solutions by a complete method."""
+    """The branches found (the seed's first), the best fit (for a conflict report),
+    whether `branches` are all the group's solutions by a complete method, and whether
+    they are the assembly modes of a group that keeps freedom (`modes`)."""
 
     branches: list[Branch]
     best: Fit
     complete: bool = False
+    modes: bool = False        # the branches are assembly modes of a group that still moves
 
 
 def from_enumeration(group: Group, found: Enumeration) -> GroupResult:

@@ -21,6 +21,7 @@ from rapt.solve.numeric.branches import (Branch, GroupResult, _distance, combina
                                          order_branches, solve_group)
 from rapt.solve.numeric.enumerate import Enumeration, enumerate_group
 from rapt.solve.numeric.grouping import Group
+from rapt.solve.numeric.modes import MODE_ROOTS, assembly_modes
 from rapt.solve.numeric.tolerances import SAME_BRANCH
 from rapt.solve.numeric.conflicts import report_conflict
 from rapt.solve.numeric.grouping import build_groups
@@ -66,6 +67,11 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
         searched = solve_group(g, options, rng)
         if found is not None:
             _merge(searched, g, found)
+        elif searched.branches and len(g.roots) <= MODE_ROOTS:
+            moving = assembly_modes(g, searched.branches[0],
+                                    lambda rest, held: _enumerate(rest, net, solution, rng, held))
+            if moving is not None:
+                searched = moving
         results.append(searched)
         proofs.append(bool(found is not None and found.complete and not searched.branches))
 
@@ -143,19 +149,25 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
     if options.explain is not None:
         solution = replace(solution, explanations={**solution.explanations,
                                                    **_explained(groups, poses, options.explain)})
-    return _rebuild(solution, poses, freedom, settled, count, pick, L, complete, shared)
+    return replace(_rebuild(solution, poses, freedom, settled, count, pick, L, complete, shared),
+                   assembly_modes=any(results[i].modes for i in multi))
 
 
-def _enumerate(group: Group, net: Network, solution: Solution, rng: np.random.Generator) -> Enumeration | None:
-    """The complete enumeration of a small group, from its links in the reduced network."""
+def _enumerate(group: Group, net: Network, solution: Solution, rng: np.random.Generator,
+               held: dict[int, np.ndarray] | None = None) -> Enumeration | None:
+    """The complete enumeration of a small group, from its links in the reduced network
+    (the nodes in `held` are settled at the poses given there, not the solution's)."""
     inside = set(group.roots)
     neighbours: dict[int, list[tuple[int, Coset]]] = {}
     node_pose: dict[int, np.ndarray] = {}
+    held = held or {}
     for r in group.roots:
         for m in net.adj[r]:
             link = net.links[(r, m) if r < m else (m, r)]
             neighbours.setdefault(r, []).append((m, link.coset_from(m)))
-            if m not in inside:
+            if m in held:
+                node_pose[m] = held[m]
+            elif m not in inside:
                 node_pose[m] = np.eye(4) if m == WORLD else solution.pose(net.nodes[m].body, net.nodes[m].situation)
     return enumerate_group(group, neighbours, node_pose, rng)
 
