@@ -151,3 +151,45 @@ def test_the_fast_rows_are_the_plain_ones(monkeypatch: pytest.MonkeyPatch) -> No
     assert fast.branches == plain.branches == 2
     for b in ("A", "B"):
         np.testing.assert_allclose(fast.pose(b, 0), plain.pose(b, 0), atol=1e-9)
+
+
+@pytest.mark.parametrize("hinges", [TRIANGLE, TOGGLE], ids=["triangle", "toggle"])
+def test_the_expanded_system_is_the_plain_one(monkeypatch: pytest.MonkeyPatch, hinges: list) -> None:
+    """The square system multiplied out into monomials (the homotopy's hot loop) against
+    its reference (the poses rebuilt at every call): values and Jacobians equal to
+    rounding at every point of every path, and the same branches when tracked plainly."""
+    from rapt.solve.numeric import enumerate as E
+
+    seen: list[float] = []
+    fast_square = E.square
+
+    def both(form, coef, live, Lam, D):  # type: ignore[no-untyped-def]
+        fast = fast_square(form, coef, live, Lam, D)
+        plain = E.square_plain(form, coef, live, Lam)
+        assert all(d <= D for d in fast.degrees[:Lam.shape[0]])
+
+        def F(X):  # type: ignore[no-untyped-def]
+            f, J = fast(X)
+            f0, J0 = plain(X)
+            scale = 1.0 + float(np.max(np.abs(X))) ** D
+            seen.append(max(float(np.max(np.abs(f - f0))), float(np.max(np.abs(J - J0)))) / scale)
+            return f, J
+
+        F.degrees = fast.degrees  # type: ignore[attr-defined]
+        return F
+
+    monkeypatch.setattr(E, "square", both)
+    fast = _solve(linkage(hinges)).solution
+    assert seen and max(seen) < 1e-9
+
+    def plain_square(form, coef, live, Lam, D):  # type: ignore[no-untyped-def]
+        F = E.square_plain(form, coef, live, Lam)
+        F.degrees = [D] * Lam.shape[0] + [2] * len(form.units)  # type: ignore[attr-defined]
+        return F
+
+    monkeypatch.setattr(E, "square", plain_square)
+    plain = _solve(linkage(hinges)).solution
+    assert fast.branches == plain.branches
+    tol = 1e-6 if hinges is TRIANGLE else 1e-4   # the toggle's double root: to about sqrt(rounding)
+    for b in ("A", "B"):
+        np.testing.assert_allclose(fast.pose(b, 0), plain.pose(b, 0), atol=tol)

@@ -21,7 +21,8 @@ import numpy as np
 
 from rapt.algebra import Coset
 from rapt.solve.numeric.grouping import Group
-from rapt.solve.numeric.homotopy import track
+from rapt.solve.numeric.expansion import Expanded, expand
+from rapt.solve.numeric.homotopy import Poly, track
 from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
 from rapt.solve.numeric.nullspace import isolated
 from rapt.solve.numeric.polynomial import Formulation, Placing, formulate
@@ -183,6 +184,38 @@ def _degree(form: Formulation) -> int:
     return max(d, 1)
 
 
+def square_plain(form: Formulation, coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]],
+                 live: np.ndarray, Lam: np.ndarray) -> Poly:
+    """The square system, as written: the live rows combined by Lam, then the unit
+    constraints, the poses rebuilt from the unknowns at every call (`rows`). The
+    reference of `square`."""
+    n = form.nvars
+    need = Lam.shape[0]
+    units = form.units
+
+    def F(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r, J = rows(form, x, coef)
+        r, J = r[:, live], J[:, live]
+        f = np.empty((x.shape[0], n), dtype=complex)
+        Jf = np.zeros((x.shape[0], n, n), dtype=complex)
+        f[:, :need] = r @ Lam.T
+        Jf[:, :need] = np.einsum("em,pmn->pen", Lam, J)
+        for i, u in enumerate(units):
+            f[:, need + i] = np.sum(x[:, u] ** 2, axis=1) - 1.0
+            Jf[:, need + i, u] = 2.0 * x[:, u]
+        return f, Jf
+
+    return F
+
+
+def square(form: Formulation, coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]],
+           live: np.ndarray, Lam: np.ndarray, D: int) -> Expanded:
+    """`square_plain` multiplied out once into monomials (`expansion`): the homotopy's
+    hot loop, the same values and Jacobians to rounding (tested), and each equation's
+    true degree for the start system."""
+    return expand(form, coef, live, Lam, D)
+
+
 def enumerate_group(group: Group, neighbours: dict[int, list[tuple[int, Coset]]],
                     node_pose: dict[int, np.ndarray], rng: np.random.Generator) -> Enumeration | None:
     """Every real isolated solution of `group` (see the module), or None when this method
@@ -207,21 +240,8 @@ def enumerate_group(group: Group, neighbours: dict[int, list[tuple[int, Coset]]]
     if paths > MAX_PATHS:
         return None
     Lam = rng.normal(size=(need, live.size)) + 1j * rng.normal(size=(need, live.size))
-    units = form.units
-
-    def F(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        r, J = rows(form, x, coef)
-        r, J = r[:, live], J[:, live]
-        f = np.empty((x.shape[0], n), dtype=complex)
-        Jf = np.zeros((x.shape[0], n, n), dtype=complex)
-        f[:, :need] = r @ Lam.T
-        Jf[:, :need] = np.einsum("em,pmn->pen", Lam, J)
-        for i, u in enumerate(units):
-            f[:, need + i] = np.sum(x[:, u] ** 2, axis=1) - 1.0
-            Jf[:, need + i, u] = 2.0 * x[:, u]
-        return f, Jf
-
-    ends = track(F, [D] * need + [2] * k, rng)
+    F = square(form, coef, live, Lam, D)
+    ends = track(F, F.degrees, rng)
     fits: list[Fit] = []
     hits: list[int] = []
     sysm = group.system
