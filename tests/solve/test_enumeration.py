@@ -66,18 +66,21 @@ def test_the_start_system_has_every_root_of_unity() -> None:
 
 
 def test_the_homotopy_finds_every_root_of_a_small_system() -> None:
-    # x^2 = 2 and x y = 1: two real roots (+-sqrt 2, +-1/sqrt 2); total degree 4
+    # x^2 = 2 and x y = 1: two real roots (+-sqrt 2, +-1/sqrt 2); total degree 4, the
+    # other two at infinity (w = 0); homogeneous in (w, x, y)
     def F(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        x, y = X[:, 0], X[:, 1]
-        f = np.stack([x * x - 2.0, x * y - 1.0], axis=1)
-        J = np.zeros((X.shape[0], 2, 2), dtype=complex)
-        J[:, 0, 0] = 2 * x
-        J[:, 1, 0] = y
-        J[:, 1, 1] = x
+        w, x, y = X[:, 0], X[:, 1], X[:, 2]
+        f = np.stack([x * x - 2.0 * w * w, x * y - w * w], axis=1)
+        J = np.zeros((X.shape[0], 2, 3), dtype=complex)
+        J[:, 0, 0] = -4 * w
+        J[:, 0, 1] = 2 * x
+        J[:, 1, 0] = -2 * w
+        J[:, 1, 1] = y
+        J[:, 1, 2] = x
         return f, J
 
     ends = track(F, [2, 2], np.random.default_rng(1))
-    assert ends.failed == 0
+    assert ends.failed == 0 and ends.paths == 4 and len(ends.points) == 2
     real = sorted(float(p[0].real) for p in ends.points if np.max(np.abs(p.imag)) < 1e-8)
     np.testing.assert_allclose(real, [-np.sqrt(2), np.sqrt(2)], atol=1e-9)
 
@@ -168,11 +171,23 @@ def test_the_expanded_system_is_the_plain_one(monkeypatch: pytest.MonkeyPatch, h
         plain = E.square_plain(form, coef, live, Lam)
         assert all(d <= D for d in fast.degrees[:Lam.shape[0]])
 
-        def F(X):  # type: ignore[no-untyped-def]
-            f, J = fast(X)
-            f0, J0 = plain(X)
-            scale = 1.0 + float(np.max(np.abs(X))) ** D
-            seen.append(max(float(np.max(np.abs(f - f0))), float(np.max(np.abs(J - J0)))) / scale)
+        def F(Z):  # type: ignore[no-untyped-def]
+            # z_0^d_i f_i(x) and its derivatives (in x: z_0^(d_i - 1) J; in z_0 by Euler's
+            # relation), at every point not at infinity (where the affine reference is not)
+            f, J = fast(Z)
+            z0 = Z[:, 0]
+            far = np.abs(z0) < 1e-3 * np.max(np.abs(Z), axis=1)
+            Zi = Z[~far]
+            if Zi.shape[0]:
+                f0, J0 = plain(Zi[:, 1:] / Zi[:, :1])
+                dg = np.array(fast.degrees, dtype=float)
+                z = Zi[:, :1]
+                fh = z ** dg * f0
+                Jy = (z ** (dg - 1.0))[:, :, None] * J0
+                Jz0 = (dg * fh - np.einsum("pij,pj->pi", Jy, Zi[:, 1:])) / z
+                scale = (float(np.max(np.abs(Zi))) + 1.0) ** D
+                seen.append(max(float(np.max(np.abs(f[~far] - fh))), float(np.max(np.abs(J[~far, :, 1:] - Jy))),
+                                float(np.max(np.abs(J[~far, :, 0] - Jz0)))) / scale)
             return f, J
 
         F.degrees = fast.degrees  # type: ignore[attr-defined]
@@ -183,8 +198,20 @@ def test_the_expanded_system_is_the_plain_one(monkeypatch: pytest.MonkeyPatch, h
     assert seen and max(seen) < 1e-9
 
     def plain_square(form, coef, live, Lam, D):  # type: ignore[no-untyped-def]
-        F = E.square_plain(form, coef, live, Lam)
-        F.degrees = [D] * Lam.shape[0] + [2] * len(form.units)  # type: ignore[attr-defined]
+        # the plain system homogenized as written (away from infinity, where it blows up:
+        # the diverging paths are stopped before, at |x| = LATE_LARGE)
+        plain = E.square_plain(form, coef, live, Lam)
+        dg = np.array([D] * Lam.shape[0] + [2] * len(form.units), dtype=float)
+
+        def F(Z):  # type: ignore[no-untyped-def]
+            z = Z[:, :1]
+            f0, J0 = plain(Z[:, 1:] / z)
+            fh = z ** dg * f0
+            Jy = (z ** (dg - 1.0))[:, :, None] * J0
+            Jz0 = (dg * fh - np.einsum("pij,pj->pi", Jy, Z[:, 1:])) / z
+            return fh, np.concatenate([Jz0[:, :, None], Jy], axis=2)
+
+        F.degrees = [int(v) for v in dg]  # type: ignore[attr-defined]
         return F
 
     monkeypatch.setattr(E, "square", plain_square)

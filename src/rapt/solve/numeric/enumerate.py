@@ -210,9 +210,10 @@ def square_plain(form: Formulation, coef: list[tuple[np.ndarray, np.ndarray, np.
 
 def square(form: Formulation, coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]],
            live: np.ndarray, Lam: np.ndarray, D: int) -> Expanded:
-    """`square_plain` multiplied out once into monomials (`expansion`): the homotopy's
-    hot loop, the same values and Jacobians to rounding (tested), and each equation's
-    true degree for the start system."""
+    """`square_plain` multiplied out once into monomials (`expansion`) and homogenized
+    for the projective homotopy: at z = (1, x) the same values and Jacobians as
+    `square_plain` at x to rounding (tested), and each equation's true degree for the
+    start system."""
     return expand(form, coef, live, Lam, D)
 
 

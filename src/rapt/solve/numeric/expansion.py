@@ -135,19 +135,19 @@ def statement_rows(form: Formulation, coef: list[tuple[np.ndarray, np.ndarray, n
 
 
 class Expanded:
-    """A square system sum_s W[s] V_s(x) in the monomials V_s of `exps` (S, n): the values
-    of the n equations and their n x n Jacobian from one product V @ W (see the module)."""
+    """Polynomials sum_s C[i, s] V_s(x), i < m, in the monomials V_s of `exps` (S, nv): the
+    values (p, m) and the Jacobian (p, m, nv) from one product V @ W (see the module)."""
 
     def __init__(self, C: np.ndarray, exps: np.ndarray) -> None:
-        n = exps.shape[1]
-        self.n = n
+        m, nv = C.shape[0], exps.shape[1]
+        self.m, self.nv = m, nv
         nz = np.any(C != 0, axis=0)
-        self.degrees = [int(np.max(exps[nz & (C[i] != 0)].sum(axis=1), initial=0)) for i in range(C.shape[0])]
+        self.degrees = [int(np.max(exps[C[i] != 0].sum(axis=1), initial=0)) for i in range(m)]
         # the occurring monomials, their derivatives' and every one's chain down to 1
         need: set[tuple[int, ...]] = set()
         stack = [tuple(int(a) for a in e) for e in exps[nz]]
         for e in list(stack):
-            for j in range(n):
+            for j in range(nv):
                 if e[j]:
                     stack.append(e[:j] + (e[j] - 1,) + e[j + 1:])
         while stack:
@@ -159,7 +159,7 @@ class Expanded:
                 stack.append(self._lower(e))
         order = sorted(need, key=lambda e: (sum(e), e))
         at = {e: i for i, e in enumerate(order)}
-        self.exps = np.array(order, dtype=np.int64).reshape(-1, n)
+        self.exps = np.array(order, dtype=np.int64).reshape(-1, nv)
         deg = self.exps.sum(axis=1)
         # level d: the monomials of degree d, each its lower one times one unknown
         self.levels: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
@@ -168,16 +168,16 @@ class Expanded:
             low = np.array([at[self._lower(order[i])] for i in idx], dtype=np.int64)
             var = np.array([self._var(order[i]) for i in idx], dtype=np.int64)
             self.levels.append((idx, low, var))
-        W = np.zeros((len(order), n + n * n), dtype=complex)
+        W = np.zeros((len(order), m + m * nv), dtype=complex)
         for s, e in enumerate(exps):
             if not nz[s]:
                 continue
             t = tuple(int(a) for a in e)
-            W[at[t], :n] += C[:, s]
-            for j in range(n):
+            W[at[t], :m] += C[:, s]
+            for j in range(nv):
                 if t[j]:
                     lower = t[:j] + (t[j] - 1,) + t[j + 1:]
-                    W[at[lower], n + j::n] += t[j] * C[:, s]   # column n + i n + j: d f_i / d x_j
+                    W[at[lower], m + j::nv] += t[j] * C[:, s]   # column m + i nv + j: d f_i / d x_j
         self.W = W
 
     @staticmethod
@@ -198,20 +198,34 @@ class Expanded:
         return V
 
     def __call__(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        p, n = X.shape[0], self.n
         out = self.monomials(X) @ self.W
-        return out[:, :n], out[:, n:].reshape(p, n, n)
+        return out[:, :self.m], out[:, self.m:].reshape(X.shape[0], self.m, self.nv)
+
+
+def homogenized(C: np.ndarray, exps: np.ndarray) -> Expanded:
+    """The polynomials C (m, M) over `exps` (M, n) made homogeneous by a new unknown z_0
+    (column 0): z_0^d_i f_i(z_1/z_0, ..., z_n/z_0), d_i the degree of f_i."""
+    degrees = [int(np.max(exps[C[i] != 0].sum(axis=1), initial=0)) for i in range(C.shape[0])]
+    cols: dict[tuple[int, ...], np.ndarray] = {}
+    for i, d in enumerate(degrees):
+        for s in np.flatnonzero(C[i]):
+            e = (d - int(exps[s].sum()),) + tuple(int(a) for a in exps[s])
+            cols.setdefault(e, np.zeros(C.shape[0], dtype=complex))[i] += C[i, s]
+    keys = sorted(cols)
+    return Expanded(np.array([cols[e] for e in keys]).T.reshape(C.shape[0], -1),
+                    np.array(keys, dtype=np.int64).reshape(-1, exps.shape[1] + 1))
 
 
 def expand(form: Formulation, coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]],
            live: np.ndarray, Lam: np.ndarray, D: int) -> Expanded:
     """The square system of `enumerate.square_plain` (the live rows combined by Lam, then
-    the unit constraints), multiplied out over the monomials of degree <= D."""
+    the unit constraints) multiplied out over the monomials of degree <= D, homogenized
+    (`homogenized`: unknowns (z_0, x), the Jacobian (n, n + 1)) for the projective homotopy."""
     B = Monomials(form.nvars, max(D, 2))
     R = statement_rows(form, coef, B)[live]
     C = np.zeros((form.nvars, B.size), dtype=complex)
     need = Lam.shape[0]
-    C[:need] = Lam @ R
+    C[:need] = _clean(Lam @ R)
     for i, u in enumerate(form.units):
         C[need + i] = sum((B.mul(B.variable(v), B.variable(v)) for v in u), -B.constant())
-    return Expanded(C, B.exps)
+    return homogenized(C, B.exps)

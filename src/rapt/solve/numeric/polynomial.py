@@ -164,14 +164,17 @@ def quadratic_form(lin: Linear, ids: Sequence[int], fixed: Sequence[np.ndarray |
         return None
     nm = len(ids)
     nx = 12 * nm
-    pts = [np.zeros(nx)]
-    pts += [np.eye(nx)[i] for i in range(nx)]
-    pts += [2.0 * np.eye(nx)[i] for i in range(nx)]
-    pts += [np.eye(nx)[i] + np.eye(nx)[j] for i in range(nx) for j in range(i + 1, nx)]
+    # the points 0, e_i, 2 e_i, e_i + e_j (i < j), then a random probe
+    iu, ju = np.triu_indices(nx, 1)
+    npair = iu.size
+    X = np.zeros((2 * nx + npair + 2, nx))
+    X[1 + np.arange(nx), np.arange(nx)] = 1.0
+    X[1 + nx + np.arange(nx), np.arange(nx)] = 2.0
+    X[1 + 2 * nx + np.arange(npair), iu] = 1.0
+    X[1 + 2 * nx + np.arange(npair), ju] = 1.0
     rng = np.random.default_rng(7)
     probe = rng.normal(size=nx)
-    pts.append(probe)
-    X = np.array(pts)
+    X[-1] = probe
 
     def poses(X: np.ndarray) -> list[np.ndarray]:
         out: list[np.ndarray] = []
@@ -201,13 +204,9 @@ def quadratic_form(lin: Linear, ids: Sequence[int], fixed: Sequence[np.ndarray |
     H = np.zeros((r.shape[1], nx, nx))
     idx = np.arange(nx)
     H[:, idx, idx] = diag.T
-    k = 2 * nx + 1
-    for i in range(nx):
-        for j in range(i + 1, nx):
-            hij = (r[k] - c - lin1[i] - lin1[j]) / 2.0   # H_ij = H_ji (m,)
-            H[:, i, j] = hij
-            H[:, j, i] = hij
-            k += 1
+    hij = (r[2 * nx + 1:2 * nx + 1 + npair] - c - lin1[iu] - lin1[ju]) / 2.0   # H_ij = H_ji (pairs, m)
+    H[:, iu, ju] = hij.T
+    H[:, ju, iu] = hij.T
     want = r[-1]
     got = c + g @ probe + np.einsum("mij,i,j->m", H, probe, probe)
     if not np.allclose(got, want, rtol=1e-8, atol=1e-8 * (1.0 + float(np.max(np.abs(want))))):
