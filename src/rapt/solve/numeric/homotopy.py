@@ -86,14 +86,16 @@ def track(F: Poly, degrees: list[int], rng: np.random.Generator) -> Endpoints:
     p = X0.shape[0]
     X = np.concatenate([np.ones((p, 1), dtype=complex), X0], axis=1)
     X /= (X @ a)[:, None]
-    diag = np.arange(n)
+    on_diag = np.arange(n) * (n + 2) + 1          # entry (i, i + 1) of an (n + 1, n + 1) row-major
+    dm1 = d - 1.0
 
     def H(Z: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """H (p, n + 1) with the patch last, its Jacobian in z, and dH/dt."""
         f, Jf = F(Z)
         q = Z.shape[0]
         z0 = Z[:, :1]
-        g = Z[:, 1:] ** d - z0 ** d
+        zd1, z0d1 = Z[:, 1:] ** dm1, z0 ** dm1
+        g = zd1 * Z[:, 1:] - z0d1 * z0
         s = t[:, None]
         w = (1.0 - s) * gamma
         h = np.empty((q, n + 1), dtype=complex)
@@ -101,11 +103,13 @@ def track(F: Poly, degrees: list[int], rng: np.random.Generator) -> Endpoints:
         h[:, n] = Z @ a - 1.0
         Jh = np.empty((q, n + 1, n + 1), dtype=complex)
         Jh[:, :n] = s[:, :, None] * Jf
-        Jh[:, diag, diag + 1] += w * d * Z[:, 1:] ** (d - 1.0)
-        Jh[:, :n, 0] -= w * d * z0 ** (d - 1.0)
+        wd = w * d
+        Jh[:, :n, 0] -= wd * z0d1
+        Jh.reshape(q, -1)[:, on_diag] += wd * zd1
         Jh[:, n] = a
-        Ht = np.zeros((q, n + 1), dtype=complex)
+        Ht = np.empty((q, n + 1), dtype=complex)
         Ht[:, :n] = f - gamma * g
+        Ht[:, n] = 0.0
         return h, Jh, Ht
 
     def velocity(Z: np.ndarray, t: np.ndarray) -> np.ndarray:
