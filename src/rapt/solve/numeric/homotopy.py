@@ -20,8 +20,10 @@ own step: a fourth-order Runge-Kutta predictor along dz/dt = -H_z^-1 H_t (a step
 O(h^5) where Euler's is O(h^2): far fewer steps for the same corrector tolerance), then
 three Newton corrections, the step accepted only when the last one is below `CORRECTED`
 (the point is then on its own path to that accuracy). A root where several paths end
-(singular) shrinks the steps to nothing just before t = 1: such an end is kept, to be
-polished and checked by the caller. A path whose x is over `LATE_LARGE` after t = 0.9
+(singular) makes the step to t = 1 fail (the Jacobian is singular there): such a path
+then approaches t = 1 geometrically (each step at most `APPROACH` of what is left) until
+its step is below `MIN_STEP`, and that end is kept, to be polished and checked by the
+caller. A path whose x is over `LATE_LARGE` after t = 0.9
 (|z_0| that small against z) goes to infinity or to a root far outside the scaled
 unknowns' range (of no interest): it is stopped there.
 
@@ -45,6 +47,7 @@ AT_INFINITY = 1e-8    # |z_0| below this (relative to |z|) at t = 1: a root at i
 CORRECTED = 1e-7      # the last Newton correction (relative) of an accepted step
 MIN_STEP = 1e-9       # a path whose step falls below this has failed
 MAX_STEP = 0.2
+APPROACH = 0.75       # after a failed step to t = 1, each step covers at most this of 1 - t
 MAX_STEPS = 2000
 
 
@@ -120,6 +123,7 @@ def track(F: Poly, degrees: list[int], rng: np.random.Generator) -> Endpoints:
     h = np.full(p, 0.05)
     active = np.ones(p, bool)
     done = np.zeros(p, bool)
+    ending = np.zeros(p, bool)    # the step to t = 1 failed: t approaches 1 geometrically
     failed = np.zeros(p, bool)
     diverged = np.zeros(p, bool)
 
@@ -133,7 +137,8 @@ def track(F: Poly, degrees: list[int], rng: np.random.Generator) -> Endpoints:
         idx = np.flatnonzero(active)
         if idx.size == 0:
             break
-        x, tt, hh = X[idx], t[idx], np.minimum(h[idx], 1.0 - t[idx])
+        rest = 1.0 - t[idx]
+        x, tt, hh = X[idx], t[idx], np.minimum(h[idx], np.where(ending[idx], APPROACH * rest, rest))
         hc = hh[:, None]
         k1 = velocity(x, tt)
         k2 = velocity(x + 0.5 * hc * k1, tt + 0.5 * hh)
@@ -156,6 +161,7 @@ def track(F: Poly, degrees: list[int], rng: np.random.Generator) -> Endpoints:
         h[good] = np.minimum(hh[ok] * 1.8, MAX_STEP)
         bad = idx[~ok]
         h[bad] = hh[~ok] * 0.5
+        ending[bad[hh[~ok] >= rest[~ok]]] = True
         # unknowns are scaled so that a real solution is of size ~1: a path this large this
         # late goes to infinity (or to a complex root of no interest)
         big = (far(X[idx]) > LATE_LARGE) & (t[idx] > 0.9)
