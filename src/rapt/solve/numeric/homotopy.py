@@ -19,7 +19,10 @@ All paths are tracked together (numpy, one step per path and iteration), each wi
 own step: a fourth-order Runge-Kutta predictor along dz/dt = -H_z^-1 H_t (a step's error
 O(h^5) where Euler's is O(h^2): far fewer steps for the same corrector tolerance), then
 three Newton corrections, the step accepted only when the last one is below `CORRECTED`
-(the point is then on its own path to that accuracy). A root where several paths end
+(the point is then on its own path to that accuracy), else halved. The next step is
+sized from the first correction e (the predictor's error, O(h^5)): h (TARGET / e)^(1/5),
+within [h / 2, GROW h] (the usual error-per-step control, Hairer, Norsett and Wanner,
+"Solving Ordinary Differential Equations I", II.4). A root where several paths end
 (singular) makes the step to t = 1 fail (the Jacobian is singular there): such a path
 then approaches t = 1 geometrically (each step at most `APPROACH` of what is left) until
 its step is below `MIN_STEP`, and that end is kept, to be polished and checked by the
@@ -47,6 +50,8 @@ AT_INFINITY = 1e-8    # |z_0| below this (relative to |z|) at t = 1: a root at i
 CORRECTED = 1e-7      # the last Newton correction (relative) of an accepted step
 MIN_STEP = 1e-9       # a path whose step falls below this has failed
 MAX_STEP = 0.2
+TARGET = 3e-3         # the first Newton correction (relative) the next step is sized for
+GROW = 1.8            # a step grows at most this much after an accepted one
 APPROACH = 0.75       # after a failed step to t = 1, each step covers at most this of 1 - t
 MAX_STEPS = 2000
 
@@ -147,18 +152,22 @@ def track(F: Poly, degrees: list[int], rng: np.random.Generator) -> Endpoints:
         k4 = velocity(x + hc * k3, t1)
         x1 = x + hc / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         ok = np.ones(idx.size, bool)
-        size = np.zeros(idx.size)
+        size = first = np.zeros(idx.size)
         for _k in range(3):
             r, J, _ = H(x1, t1)
             step = _solve(J, r)
             x1 = x1 - step
             size = np.max(np.abs(step), axis=1) / (1.0 + np.max(np.abs(x1), axis=1))
+            if _k == 0:
+                first = size
             ok = ok & np.isfinite(size)
         ok &= size < CORRECTED
         good = idx[ok]
         X[good] = x1[ok]
         t[good] = t1[ok]
-        h[good] = np.minimum(hh[ok] * 1.8, MAX_STEP)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fac = np.clip(0.9 * (TARGET / np.maximum(first, 1e-300)) ** 0.2, 0.5, GROW)
+        h[good] = np.minimum(hh[ok] * fac[ok], MAX_STEP)
         bad = idx[~ok]
         h[bad] = hh[~ok] * 0.5
         ending[bad[hh[~ok] >= rest[~ok]]] = True
