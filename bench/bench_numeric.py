@@ -19,6 +19,8 @@ Workloads (programs from tests.support.generator, built from known poses):
   loop20        generate(s, 20, "loop", ALL_KINDS), s = 0..3
   random-tests  the programs of tests/solve/test_random_numeric.py (consistent and not)
   examples      the examples of tests/solve/test_numeric.py (the pin's second branch too)
+  triangle      the complete branch search (homotopy) of tests/solve/test_enumeration.py: the
+                rigid triangle of three revolute joints, the toggle, four independent triangles
 """
 from __future__ import annotations
 
@@ -33,7 +35,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-WORKLOADS = ("tree200", "loop50", "loop20", "random-tests", "examples")
+WORKLOADS = ("tree200", "loop50", "loop20", "random-tests", "examples", "triangle")
 
 
 def programs(name: str) -> list[tuple[str, dict[str, object]]]:
@@ -60,6 +62,10 @@ def programs(name: str) -> list[tuple[str, dict[str, object]]]:
         out = [(p.read_text(), {}) for p in paths]
         out.append((paths[2].read_text(), {"branch": 1}))
         return out
+    if name == "triangle":
+        from tests.solve.test_enumeration import TOGGLE, TRIANGLE, linkage
+
+        return [(linkage(TRIANGLE), {}), (linkage(TOGGLE), {}), (linkage(TRIANGLE, copies=4), {})]
     raise SystemExit(f"unknown workload {name!r} (known: {', '.join(WORKLOADS)})")
 
 

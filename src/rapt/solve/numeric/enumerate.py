@@ -4,9 +4,14 @@ The group's closure (`polynomial.formulate`) is made square by randomization (ra
 complex combinations of its rows, one per unknown less the unit constraints: every
 isolated solution of the rows is an isolated solution of the combinations, and the
 extra ones are dropped by checking the rows), and every root of that square system is
-found by the total-degree homotopy (`homotopy.track`). The real roots, polished by the
-group's own Levenberg-Marquardt on SE(3), are the solutions; the enumeration is complete
-when no path failed. A root where the group's first-order freedom is not zero but that
+found by the total-degree homotopy (`homotopy.track`, in projective space). The system is
+multiplied out once into monomials (`square`, `expansion`; `square_plain`, the poses
+rebuilt from the unknowns at every evaluation, is its reference): the homotopy's hot loop
+is then a few array products per step, and the start system uses each equation's true
+degree (Bezout's bound with the true degrees is still a bound: fewer paths, as complete).
+The bound `_degree` (the pose degrees) only decides whether the group is small enough
+(`MAX_PATHS`). The real roots, polished by the group's own Levenberg-Marquardt on SE(3),
+are the solutions; the enumeration is complete when no path failed. A root where the group's first-order freedom is not zero but that
 the homotopy still ends at is an isolated singular solution (a toggle): its DOF is 0.
 
 `enumerate_group(group, neighbours, node_pose, rng)` -> `Enumeration` or None (no
