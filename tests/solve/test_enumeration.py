@@ -220,3 +220,41 @@ def test_the_expanded_system_is_the_plain_one(monkeypatch: pytest.MonkeyPatch, h
     tol = 1e-6 if hinges is TRIANGLE else 1e-4   # the toggle's double root: to about sqrt(rounding)
     for b in ("A", "B"):
         np.testing.assert_allclose(fast.pose(b, 0), plain.pose(b, 0), atol=tol)
+
+
+def test_the_expanded_system_is_the_plain_one_with_quaternions(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The same at random complex points, for every small group of random assemblies,
+    spheres' and free bodies' unit quaternions (pose degree two) included."""
+    from rapt.solve.numeric import enumerate as E
+    from tests.support.generator import ALL_KINDS, generate
+
+    forms: list = []
+    formulate = E.formulate
+
+    def keep(*args):  # type: ignore[no-untyped-def]
+        form = formulate(*args)
+        if form is not None and form.forms and form.nvars <= 8:
+            forms.append(form)
+        return form
+
+    monkeypatch.setattr(E, "formulate", keep)
+    for seed in range(6):
+        solve_source(generate(seed, 8, family="loop", kinds=ALL_KINDS).source, "<test>")
+    assert any(len(u) == 4 for f in forms for u in f.units)
+    rng = np.random.default_rng(5)
+    for form in forms:
+        coef = E._member_coefficients(form)
+        n = form.nvars
+        m = E.rows_plain(form, np.zeros((1, n), dtype=complex), coef)[0].shape[1]
+        need = n - len(form.units)
+        Lam = rng.normal(size=(need, m)) + 1j * rng.normal(size=(need, m))
+        live = np.arange(m)
+        D = E._degree(form)
+        fast = E.square(form, coef, live, Lam, D)
+        plain = E.square_plain(form, coef, live, Lam)
+        X = rng.normal(size=(5, n)) + 1j * rng.normal(size=(5, n))
+        f, J = fast(np.concatenate([np.ones((5, 1)), X], axis=1))
+        f0, J0 = plain(X)
+        scale = (1.0 + float(np.max(np.abs(X)))) ** D * (1.0 + float(np.max(np.abs(Lam))))
+        assert np.max(np.abs(f - f0)) < 1e-9 * scale and np.max(np.abs(J[:, :, 1:] - J0)) < 1e-9 * scale
+        assert all(d <= D for d in fast.degrees)
