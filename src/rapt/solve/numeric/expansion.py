@@ -68,7 +68,7 @@ class Monomials:
 
     def mul(self, A: np.ndarray, B: np.ndarray) -> np.ndarray:
         """The product of the polynomials A (..., M) and B (..., M), broadcast: each pair
-        of occurring monomials once, gathered by one matrix product."""
+        of occurring monomials once, the pairs with the same product summed."""
         lead_a = tuple(range(A.ndim - 1))
         lead_b = tuple(range(B.ndim - 1))
         sa = np.flatnonzero(np.any(A != 0, axis=lead_a)) if A.ndim > 1 else np.flatnonzero(A)
@@ -79,10 +79,14 @@ class Monomials:
         if int(self.deg[sa].max() + self.deg[sb].max()) > self.D:
             raise ValueError("a product above the basis' degree")
         tgt = np.searchsorted(self.keys, self.keys[sa][:, None] + self.keys[sb][None, :])
-        T = A[..., sa, None] * B[..., None, sb]
-        S = np.zeros((sa.size * sb.size, self.size))
-        S[np.arange(sa.size * sb.size), tgt.ravel()] = 1.0
-        out: np.ndarray = T.reshape(shape + (sa.size * sb.size,)) @ S
+        T = np.broadcast_to(A[..., sa, None] * B[..., None, sb], shape + (sa.size, sb.size))
+        T = T.reshape(shape + (sa.size * sb.size,))
+        # the pairs grouped by their product, each group summed
+        order = np.argsort(tgt.ravel(), kind="stable")
+        where = tgt.ravel()[order]
+        first = np.flatnonzero(np.r_[True, where[1:] != where[:-1]])
+        out = np.zeros(shape + (self.size,), dtype=np.result_type(A, B))
+        out[..., where[first]] = np.add.reduceat(T[..., order], first, axis=-1)
         return out
 
     def matmul(self, A: np.ndarray, B: np.ndarray) -> np.ndarray:
