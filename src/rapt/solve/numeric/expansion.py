@@ -10,9 +10,11 @@ them are computed level by level (each one a lower one times one unknown), and o
 matrix W giving, from the monomials' values, both the equations and their Jacobian: one
 evaluation of all paths is D products and a single matrix product.
 
-`Monomials(n, D)` is the dense basis used while expanding; `expand(form, coef, live, Lam)`
--> `Expanded`, callable like `square_plain`: X (p, n) -> (values (p, n), Jacobian (p, n, n)).
-`Expanded.degrees` are the equations' true degrees (at most the bound `enumerate._degree`).
+`Monomials(n, D)` is the dense basis used while expanding; `expand(form, coef, live, Lam, D)`
+-> `Expanded`, homogenized for the projective homotopy (`homogenized`): Z = (z_0, x)
+(p, n + 1) -> (values (p, n), Jacobian (p, n, n + 1)), at z_0 = 1 the values and the
+Jacobian of `square_plain` at x. `Expanded.degrees` are the equations' true degrees (at
+most the bound `enumerate._degree`).
 """
 from __future__ import annotations
 
@@ -95,9 +97,11 @@ class Monomials:
         return out
 
 
-def _clean(C: np.ndarray) -> np.ndarray:
-    """C with each row's rounding-level coefficients set to zero."""
-    big = np.max(np.abs(C), axis=-1, keepdims=True)
+def _clean(C: np.ndarray, whole: bool = False) -> np.ndarray:
+    """C with each row's rounding-level coefficients set to zero (relative to the row's
+    largest, or with `whole` to the largest of all: a pose's entries, where one that is
+    zero may come out of the members' sampling as rounding only)."""
+    big = np.max(np.abs(C)) if whole else np.max(np.abs(C), axis=-1, keepdims=True)
     return np.where(np.abs(C) > ZERO * np.maximum(big, 1e-300), C, 0.0)
 
 
@@ -113,9 +117,9 @@ def _poses(form: Formulation, coef: list[tuple[np.ndarray, np.ndarray, np.ndarra
             M = M + A1[j].real[..., None] * yj
             for k, yk in enumerate(Y):
                 M = M + Q[j, k].real[..., None] * B.mul(yj, yk)
-        M = _clean(M)
+        M = _clean(M, whole=True)
         if pl.parent >= 0:
-            P[pl.col] = _clean(B.matmul(P[pl.parent], M))
+            P[pl.col] = _clean(B.matmul(P[pl.parent], M), whole=True)
         elif pl.parent_pose is not None:
             P[pl.col] = np.einsum("ik,kjm->ijm", pl.parent_pose, M)
         else:
