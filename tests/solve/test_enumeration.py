@@ -130,19 +130,43 @@ def test_independent_triangles_multiply_their_counts() -> None:
     assert sol.branches == 16 and sol.branches_complete
 
 
+def _plain_square(form, coef, live, Lam, D):  # type: ignore[no-untyped-def]
+    """`enumerate.square_plain` homogenized as written, for the projective homotopy (away
+    from infinity, where it blows up: the diverging paths are stopped before, at |x| =
+    LATE_LARGE), each equation of the bound's degree D: the paths tracked on the plain rows."""
+    from rapt.solve.numeric import enumerate as E
+
+    plain = E.square_plain(form, coef, live, Lam)
+    dg = np.array([D] * Lam.shape[0] + [2] * len(form.units), dtype=float)
+
+    def F(Z):  # type: ignore[no-untyped-def]
+        z = Z[:, :1]
+        f0, J0 = plain(Z[:, 1:] / z)
+        fh = z ** dg * f0
+        Jy = (z ** (dg - 1.0))[:, :, None] * J0
+        Jz0 = (dg * fh - np.einsum("pij,pj->pi", Jy, Z[:, 1:])) / z
+        return fh, np.concatenate([Jz0[:, :, None], Jy], axis=2)
+
+    F.degrees = [int(v) for v in dg]  # type: ignore[attr-defined]
+    return F
+
+
 def test_the_fast_rows_are_the_plain_ones(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The homotopy's hot loop (matrix products) against its reference (einsum, as
-    written): every row and derivative equal to rounding along the triangle's paths, and
-    the same branches."""
+    """The rows by matrix products against their reference (einsum, as written): every
+    row and derivative equal to rounding along the triangle's paths (tracked on the rows,
+    not on their expansion), and the same branches."""
     from rapt.solve.numeric import enumerate as E
 
     seen: list[float] = []
     fast_rows = E.rows
+    monkeypatch.setattr(E, "square", _plain_square)
 
     def both(form, x, coef):  # type: ignore[no-untyped-def]
         r, J = fast_rows(form, x, coef)
         r0, J0 = E.rows_plain(form, x, coef)
-        seen.append(max(float(np.max(np.abs(r - r0), initial=0.0)), float(np.max(np.abs(J - J0), initial=0.0))))
+        scale = (1.0 + float(np.max(np.abs(x)))) ** 2   # the triangle's rows: degree 2
+        seen.append(max(float(np.max(np.abs(r - r0), initial=0.0)), float(np.max(np.abs(J - J0), initial=0.0)))
+                    / scale)
         return r, J
 
     monkeypatch.setattr(E, "rows", both)
@@ -197,24 +221,7 @@ def test_the_expanded_system_is_the_plain_one(monkeypatch: pytest.MonkeyPatch, h
     fast = _solve(linkage(hinges)).solution
     assert seen and max(seen) < 1e-9
 
-    def plain_square(form, coef, live, Lam, D):  # type: ignore[no-untyped-def]
-        # the plain system homogenized as written (away from infinity, where it blows up:
-        # the diverging paths are stopped before, at |x| = LATE_LARGE)
-        plain = E.square_plain(form, coef, live, Lam)
-        dg = np.array([D] * Lam.shape[0] + [2] * len(form.units), dtype=float)
-
-        def F(Z):  # type: ignore[no-untyped-def]
-            z = Z[:, :1]
-            f0, J0 = plain(Z[:, 1:] / z)
-            fh = z ** dg * f0
-            Jy = (z ** (dg - 1.0))[:, :, None] * J0
-            Jz0 = (dg * fh - np.einsum("pij,pj->pi", Jy, Z[:, 1:])) / z
-            return fh, np.concatenate([Jz0[:, :, None], Jy], axis=2)
-
-        F.degrees = [int(v) for v in dg]  # type: ignore[attr-defined]
-        return F
-
-    monkeypatch.setattr(E, "square", plain_square)
+    monkeypatch.setattr(E, "square", _plain_square)
     plain = _solve(linkage(hinges)).solution
     assert fast.branches == plain.branches
     tol = 1e-6 if hinges is TRIANGLE else 1e-4   # the toggle's double root: to about sqrt(rounding)
