@@ -28,8 +28,8 @@ then approaches t = 1 geometrically (each step at most `APPROACH` of what is lef
 its step is below `MIN_STEP`, and that end is kept, to be polished and checked by the
 caller. A path whose x is over `LATE_LARGE` after t = 0.9 (|z_0| that small against z)
 goes to infinity or to a root far outside the scaled unknowns' range (of no interest):
-it is stopped there, as before this tracking was projective; one that reaches t = 1
-with |z_0| below `AT_INFINITY` (relative) ends at infinity.
+it is stopped there. One that reaches t = 1 with |z_0| below `AT_INFINITY` (relative
+to z) ends at infinity.
 
 `track(F, degrees, rng)` -> `Endpoints`; F(Z) takes the homogeneous Z (p, n + 1), z_0
 first, and returns the values (p, n) and the Jacobian (p, n, n + 1) of F^h.
