@@ -78,8 +78,8 @@ class Monomials:
         shape = np.broadcast_shapes(A.shape[:-1], B.shape[:-1])
         if sa.size == 0 or sb.size == 0:
             return np.zeros(shape + (self.size,))
-        if int(self.deg[sa].max() + self.deg[sb].max()) > self.D:
-            raise ValueError("a product above the basis' degree")
+        # the caller's D bounds every product (enumerate._degree): within the basis
+        assert int(self.deg[sa].max() + self.deg[sb].max()) <= self.D
         tgt = np.searchsorted(self.keys, self.keys[sa][:, None] + self.keys[sb][None, :])
         T = np.broadcast_to(A[..., sa, None] * B[..., None, sb], shape + (sa.size, sb.size))
         T = T.reshape(shape + (sa.size * sb.size,))
