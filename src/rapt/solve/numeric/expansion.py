@@ -78,7 +78,7 @@ class Monomials:
         shape = np.broadcast_shapes(A.shape[:-1], B.shape[:-1])
         if sa.size == 0 or sb.size == 0:
             return np.zeros(shape + (self.size,))
-        # the caller's D bounds every product (enumerate._degree): within the basis
+        # the basis' degree bounds every product made (`expand`)
         assert int(self.deg[sa].max() + self.deg[sb].max()) <= self.D
         tgt = np.searchsorted(self.keys, self.keys[sa][:, None] + self.keys[sb][None, :])
         T = np.broadcast_to(A[..., sa, None] * B[..., None, sb], shape + (sa.size, sb.size))
@@ -229,7 +229,7 @@ def expand(form: Formulation, coef: list[tuple[np.ndarray, np.ndarray, np.ndarra
     """The square system of `enumerate.square_plain` (the live rows combined by Lam, then
     the unit constraints) multiplied out over the monomials of degree <= D, homogenized
     (`homogenized`: unknowns (z_0, x), the Jacobian (n, n + 1)) for the projective homotopy."""
-    B = Monomials(form.nvars, max(D, 2))
+    B = Monomials(form.nvars, max(D, 2, *form.degrees))   # every row, unit and pose
     R = statement_rows(form, coef, B)[live]
     C = np.zeros((form.nvars, B.size), dtype=complex)
     need = Lam.shape[0]
