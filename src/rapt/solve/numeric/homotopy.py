@@ -98,8 +98,9 @@ def track(F: Poly, degrees: list[int], rng: np.random.Generator) -> Endpoints:
     on_diag = np.arange(n) * (n + 2) + 1          # entry (i, i + 1) of an (n + 1, n + 1) row-major
     dm1 = d - 1.0
 
-    def H(Z: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """H (p, n + 1) with the patch last, its Jacobian in z, and dH/dt."""
+    def H(Z: np.ndarray, t: np.ndarray, values: bool = True
+          ) -> tuple[np.ndarray | None, np.ndarray, np.ndarray]:
+        """H (p, n + 1) with the patch last (with `values`), its Jacobian in z, and dH/dt."""
         f, Jf = F(Z)
         q = Z.shape[0]
         z0 = Z[:, :1]
@@ -107,22 +108,23 @@ def track(F: Poly, degrees: list[int], rng: np.random.Generator) -> Endpoints:
         g = zd1 * Z[:, 1:] - z0d1 * z0
         s = t[:, None]
         w = (1.0 - s) * gamma
-        h = np.empty((q, n + 1), dtype=complex)
-        h[:, :n] = w * g + s * f
-        h[:, n] = Z @ a - 1.0
         Jh = np.empty((q, n + 1, n + 1), dtype=complex)
-        Jh[:, :n] = s[:, :, None] * Jf
+        np.multiply(s[:, :, None], Jf, out=Jh[:, :n])
         wd = w * d
         Jh[:, :n, 0] -= wd * z0d1
         Jh.reshape(q, -1)[:, on_diag] += wd * zd1
         Jh[:, n] = a
-        Ht = np.empty((q, n + 1), dtype=complex)
-        Ht[:, :n] = f - gamma * g
-        Ht[:, n] = 0.0
+        Ht = np.zeros((q, n + 1), dtype=complex)
+        np.subtract(f, gamma * g, out=Ht[:, :n])
+        if not values:
+            return None, Jh, Ht
+        h = np.empty((q, n + 1), dtype=complex)
+        h[:, :n] = w * g + s * f
+        h[:, n] = Z @ a - 1.0
         return h, Jh, Ht
 
     def velocity(Z: np.ndarray, t: np.ndarray) -> np.ndarray:
-        _, J, Ht = H(Z, t)
+        _, J, Ht = H(Z, t, False)
         return -_solve(J, Ht)
 
     t = np.zeros(p)
@@ -156,6 +158,7 @@ def track(F: Poly, degrees: list[int], rng: np.random.Generator) -> Endpoints:
         size = first = np.zeros(idx.size)
         for _k in range(3):
             r, J, _ = H(x1, t1)
+            assert r is not None
             step = _solve(J, r)
             x1 = x1 - step
             size = np.max(np.abs(step), axis=1) / (1.0 + np.max(np.abs(x1), axis=1))
