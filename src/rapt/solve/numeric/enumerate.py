@@ -60,25 +60,21 @@ def _member_coefficients(form: Formulation) -> list[tuple[np.ndarray, np.ndarray
         stop = form.placings[i + 1].start if i + 1 < len(form.placings) else form.nvars
         k = stop - pl.start
         n = form.nvars
-
-        def at(y: np.ndarray, pl: Placing = pl, stop: int = stop) -> np.ndarray:
-            x = np.zeros((1, n), dtype=complex)
-            x[0, pl.start:stop] = y
-            member: np.ndarray = form._member(pl, x)[0]
-            return member
-
-        A0 = at(np.zeros(k))
+        # the member at 0, +-e_j and e_j + e_m (j < m), all in one call
         E = np.eye(k)
-        plus = [at(E[j]) for j in range(k)]
-        minus = [at(-E[j]) for j in range(k)]
-        A1 = np.array([(plus[j] - minus[j]) / 2.0 for j in range(k)]).reshape(k, 4, 4)
+        ju, mu = np.triu_indices(k, 1)
+        Y = np.concatenate([np.zeros((1, k)), E, -E, E[ju] + E[mu]], axis=0)
+        x = np.zeros((Y.shape[0], n), dtype=complex)
+        x[:, pl.start:stop] = Y
+        at = form._member(pl, x)
+        A0, plus, minus, both = at[0], at[1:k + 1], at[k + 1:2 * k + 1], at[2 * k + 1:]
+        A1 = (plus - minus) / 2.0
         Q = np.zeros((k, k, 4, 4), dtype=complex)
-        for j in range(k):
-            Q[j, j] = (plus[j] + minus[j]) / 2.0 - A0
-        for j in range(k):
-            for m in range(j + 1, k):
-                both = at(E[j] + E[m]) - A0 - A1[j] - A1[m] - Q[j, j] - Q[m, m]
-                Q[j, m] = Q[m, j] = both / 2.0
+        Q[np.arange(k), np.arange(k)] = (plus + minus) / 2.0 - A0
+        diag = Q[np.arange(k), np.arange(k)]
+        cross = (both - A0 - A1[ju] - A1[mu] - diag[ju] - diag[mu]) / 2.0
+        Q[ju, mu] = cross
+        Q[mu, ju] = cross
         out.append((A0, A1, Q, slice(pl.start, stop)))
     return out
 
