@@ -11,8 +11,9 @@ is then a few array products per step, and the start system uses each equation's
 degree (Bezout's bound with the true degrees is still a bound: fewer paths, as complete).
 The bound `_degree` (the pose degrees) only decides whether the group is small enough
 (`MAX_PATHS`). The real roots, polished by the group's own Levenberg-Marquardt on SE(3),
-are the solutions; the enumeration is complete when no path failed. A root where the group's first-order freedom is not zero but that
-the homotopy still ends at is an isolated singular solution (a toggle): its DOF is 0.
+are the solutions; the enumeration is complete when no path failed. A root where the
+group's first-order freedom is not zero but that the homotopy still ends at is an
+isolated singular solution (a toggle): its DOF is 0.
 
 `enumerate_group(group, neighbours, node_pose, rng)` -> `Enumeration` or None (no
 polynomial form, or more paths than `MAX_PATHS`).
@@ -30,7 +31,7 @@ from rapt.solve.numeric.expansion import Expanded, expand
 from rapt.solve.numeric.homotopy import Poly, track
 from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
 from rapt.solve.numeric.nullspace import isolated
-from rapt.solve.numeric.polynomial import Formulation, Placing, formulate
+from rapt.solve.numeric.polynomial import Formulation, formulate
 
 __all__ = ["Enumeration", "enumerate_group", "MAX_PATHS"]
 
