@@ -66,18 +66,21 @@ def test_the_start_system_has_every_root_of_unity() -> None:
 
 
 def test_the_homotopy_finds_every_root_of_a_small_system() -> None:
-    # x^2 = 2 and x y = 1: two real roots (+-sqrt 2, +-1/sqrt 2); total degree 4
+    # x^2 = 2 and x y = 1: two real roots (+-sqrt 2, +-1/sqrt 2); total degree 4, the
+    # other two at infinity (w = 0); homogeneous in (w, x, y)
     def F(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        x, y = X[:, 0], X[:, 1]
-        f = np.stack([x * x - 2.0, x * y - 1.0], axis=1)
-        J = np.zeros((X.shape[0], 2, 2), dtype=complex)
-        J[:, 0, 0] = 2 * x
-        J[:, 1, 0] = y
-        J[:, 1, 1] = x
+        w, x, y = X[:, 0], X[:, 1], X[:, 2]
+        f = np.stack([x * x - 2.0 * w * w, x * y - w * w], axis=1)
+        J = np.zeros((X.shape[0], 2, 3), dtype=complex)
+        J[:, 0, 0] = -4 * w
+        J[:, 0, 1] = 2 * x
+        J[:, 1, 0] = -2 * w
+        J[:, 1, 1] = y
+        J[:, 1, 2] = x
         return f, J
 
     ends = track(F, [2, 2], np.random.default_rng(1))
-    assert ends.failed == 0
+    assert ends.failed == 0 and ends.paths == 4 and len(ends.points) == 2
     real = sorted(float(p[0].real) for p in ends.points if np.max(np.abs(p.imag)) < 1e-8)
     np.testing.assert_allclose(real, [-np.sqrt(2), np.sqrt(2)], atol=1e-9)
 
@@ -127,19 +130,43 @@ def test_independent_triangles_multiply_their_counts() -> None:
     assert sol.branches == 16 and sol.branches_complete
 
 
+def _plain_square(form, coef, live, Lam, D):  # type: ignore[no-untyped-def]
+    """`enumerate.square_plain` homogenized as written, for the projective homotopy (away
+    from infinity, where it blows up: the diverging paths are stopped before, at |x| =
+    LATE_LARGE), each equation of the bound's degree D: the paths tracked on the plain rows."""
+    from rapt.solve.numeric import enumerate as E
+
+    plain = E.square_plain(form, coef, live, Lam)
+    dg = np.array([D] * Lam.shape[0] + [2] * len(form.units), dtype=float)
+
+    def F(Z):  # type: ignore[no-untyped-def]
+        z = Z[:, :1]
+        f0, J0 = plain(Z[:, 1:] / z)
+        fh = z ** dg * f0
+        Jy = (z ** (dg - 1.0))[:, :, None] * J0
+        Jz0 = (dg * fh - np.einsum("pij,pj->pi", Jy, Z[:, 1:])) / z
+        return fh, np.concatenate([Jz0[:, :, None], Jy], axis=2)
+
+    F.degrees = [int(v) for v in dg]  # type: ignore[attr-defined]
+    return F
+
+
 def test_the_fast_rows_are_the_plain_ones(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The homotopy's hot loop (matrix products) against its reference (einsum, as
-    written): every row and derivative equal to rounding along the triangle's paths, and
-    the same branches."""
+    """The rows by matrix products against their reference (einsum, as written): every
+    row and derivative equal to rounding along the triangle's paths (tracked on the rows,
+    not on their expansion), and the same branches."""
     from rapt.solve.numeric import enumerate as E
 
     seen: list[float] = []
     fast_rows = E.rows
+    monkeypatch.setattr(E, "square", _plain_square)
 
     def both(form, x, coef):  # type: ignore[no-untyped-def]
         r, J = fast_rows(form, x, coef)
         r0, J0 = E.rows_plain(form, x, coef)
-        seen.append(max(float(np.max(np.abs(r - r0), initial=0.0)), float(np.max(np.abs(J - J0), initial=0.0))))
+        scale = (1.0 + float(np.max(np.abs(x)))) ** 2   # the triangle's rows: degree 2
+        seen.append(max(float(np.max(np.abs(r - r0), initial=0.0)), float(np.max(np.abs(J - J0), initial=0.0)))
+                    / scale)
         return r, J
 
     monkeypatch.setattr(E, "rows", both)
@@ -151,3 +178,90 @@ def test_the_fast_rows_are_the_plain_ones(monkeypatch: pytest.MonkeyPatch) -> No
     assert fast.branches == plain.branches == 2
     for b in ("A", "B"):
         np.testing.assert_allclose(fast.pose(b, 0), plain.pose(b, 0), atol=1e-9)
+
+
+@pytest.mark.parametrize("hinges", [TRIANGLE, TOGGLE], ids=["triangle", "toggle"])
+def test_the_expanded_system_is_the_plain_one(monkeypatch: pytest.MonkeyPatch, hinges: list) -> None:
+    """The square system multiplied out into monomials (the homotopy's hot loop) against
+    its reference (the poses rebuilt at every call): values and Jacobians equal to
+    rounding at every point of every path, and the same branches when tracked plainly."""
+    from rapt.solve.numeric import enumerate as E
+
+    seen: list[float] = []
+    fast_square = E.square
+
+    def both(form, coef, live, Lam, D):  # type: ignore[no-untyped-def]
+        fast = fast_square(form, coef, live, Lam, D)
+        plain = E.square_plain(form, coef, live, Lam)
+        assert all(d <= D for d in fast.degrees[:Lam.shape[0]])
+
+        def F(Z):  # type: ignore[no-untyped-def]
+            # z_0^d_i f_i(x) and its derivatives (in x: z_0^(d_i - 1) J; in z_0 by Euler's
+            # relation), at every point not at infinity (where the affine reference is not)
+            f, J = fast(Z)
+            z0 = Z[:, 0]
+            far = np.abs(z0) < 1e-3 * np.max(np.abs(Z), axis=1)
+            Zi = Z[~far]
+            if Zi.shape[0]:
+                f0, J0 = plain(Zi[:, 1:] / Zi[:, :1])
+                dg = np.array(fast.degrees, dtype=float)
+                z = Zi[:, :1]
+                fh = z ** dg * f0
+                Jy = (z ** (dg - 1.0))[:, :, None] * J0
+                Jz0 = (dg * fh - np.einsum("pij,pj->pi", Jy, Zi[:, 1:])) / z
+                scale = (float(np.max(np.abs(Zi))) + 1.0) ** D
+                seen.append(max(float(np.max(np.abs(f[~far] - fh))), float(np.max(np.abs(J[~far, :, 1:] - Jy))),
+                                float(np.max(np.abs(J[~far, :, 0] - Jz0)))) / scale)
+            return f, J
+
+        F.degrees = fast.degrees  # type: ignore[attr-defined]
+        return F
+
+    monkeypatch.setattr(E, "square", both)
+    fast = _solve(linkage(hinges)).solution
+    assert seen and max(seen) < 1e-9
+
+    monkeypatch.setattr(E, "square", _plain_square)
+    plain = _solve(linkage(hinges)).solution
+    assert fast.branches == plain.branches
+    tol = 1e-6 if hinges is TRIANGLE else 1e-4   # the toggle's double root: to about sqrt(rounding)
+    for b in ("A", "B"):
+        np.testing.assert_allclose(fast.pose(b, 0), plain.pose(b, 0), atol=tol)
+
+
+def test_the_expanded_system_is_the_plain_one_with_quaternions(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The same at random complex points, for every small group of random assemblies,
+    spheres' and free bodies' unit quaternions (pose degree two) included."""
+    from rapt.solve.numeric import enumerate as E
+    from tests.support.generator import ALL_KINDS, generate
+
+    forms: list = []
+    formulate = E.formulate
+
+    def keep(*args):  # type: ignore[no-untyped-def]
+        form = formulate(*args)
+        if form is not None and form.forms and form.nvars <= 8:
+            forms.append(form)
+        return form
+
+    monkeypatch.setattr(E, "formulate", keep)
+    for seed in range(6):
+        solve_source(generate(seed, 8, family="loop", kinds=ALL_KINDS).source, "<test>")
+    assert any(len(u) == 4 for f in forms for u in f.units)
+    rng = np.random.default_rng(5)
+    for form in forms:
+        coef = E._member_coefficients(form)
+        n = form.nvars
+        m = E.rows_plain(form, np.zeros((1, n), dtype=complex), coef)[0].shape[1]
+        need = n - len(form.units)
+        Lam = rng.normal(size=(need, m)) + 1j * rng.normal(size=(need, m))
+        live = np.arange(m)
+        D = E._degree(form)
+        fast = E.square(form, coef, live, Lam, D)
+        plain = E.square_plain(form, coef, live, Lam)
+        X = rng.normal(size=(5, n)) + 1j * rng.normal(size=(5, n))
+        f, J = fast(np.concatenate([np.ones((5, 1)), X], axis=1))
+        f0, J0 = plain(X)
+        scale = (1.0 + float(np.max(np.abs(X)))) ** D * (1.0 + float(np.max(np.abs(Lam))))
+        assert np.max(np.abs(f - f0)) < 1e-9 * scale and np.max(np.abs(J[:, :, 1:] - J0)) < 1e-9 * scale
+        assert all(d <= D for d in fast.degrees)

@@ -4,10 +4,16 @@ The group's closure (`polynomial.formulate`) is made square by randomization (ra
 complex combinations of its rows, one per unknown less the unit constraints: every
 isolated solution of the rows is an isolated solution of the combinations, and the
 extra ones are dropped by checking the rows), and every root of that square system is
-found by the total-degree homotopy (`homotopy.track`). The real roots, polished by the
-group's own Levenberg-Marquardt on SE(3), are the solutions; the enumeration is complete
-when no path failed. A root where the group's first-order freedom is not zero but that
-the homotopy still ends at is an isolated singular solution (a toggle): its DOF is 0.
+found by the total-degree homotopy (`homotopy.track`, in projective space). The system is
+multiplied out once into monomials (`square`, `expansion`; `square_plain`, the poses
+rebuilt from the unknowns at every evaluation, is its reference): the homotopy's hot loop
+is then a few array products per step, and the start system uses each equation's true
+degree (Bezout's bound with the true degrees is still a bound: fewer paths, as complete).
+The bound `_degree` (the pose degrees) only decides whether the group is small enough
+(`MAX_PATHS`). The real roots, polished by the group's own Levenberg-Marquardt on SE(3),
+are the solutions; the enumeration is complete when no path failed. A root where the
+group's first-order freedom is not zero but that the homotopy still ends at is an
+isolated singular solution (a toggle): its DOF is 0.
 
 `enumerate_group(group, neighbours, node_pose, rng)` -> `Enumeration` or None (no
 polynomial form, or more paths than `MAX_PATHS`).
@@ -21,10 +27,11 @@ import numpy as np
 from rapt.algebra import Coset
 from rapt.records import record
 from rapt.solve.numeric.grouping import Group
-from rapt.solve.numeric.homotopy import track
+from rapt.solve.numeric.expansion import Expanded, expand
+from rapt.solve.numeric.homotopy import Poly, track
 from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
 from rapt.solve.numeric.nullspace import isolated
-from rapt.solve.numeric.polynomial import Formulation, Placing, formulate
+from rapt.solve.numeric.polynomial import Formulation, formulate
 
 __all__ = ["Enumeration", "enumerate_group", "MAX_PATHS"]
 
@@ -54,25 +61,21 @@ def _member_coefficients(form: Formulation) -> list[tuple[np.ndarray, np.ndarray
         stop = form.placings[i + 1].start if i + 1 < len(form.placings) else form.nvars
         k = stop - pl.start
         n = form.nvars
-
-        def at(y: np.ndarray, pl: Placing = pl, stop: int = stop) -> np.ndarray:
-            x = np.zeros((1, n), dtype=complex)
-            x[0, pl.start:stop] = y
-            member: np.ndarray = form._member(pl, x)[0]
-            return member
-
-        A0 = at(np.zeros(k))
+        # the member at 0, +-e_j and e_j + e_m (j < m), all in one call
         E = np.eye(k)
-        plus = [at(E[j]) for j in range(k)]
-        minus = [at(-E[j]) for j in range(k)]
-        A1 = np.array([(plus[j] - minus[j]) / 2.0 for j in range(k)]).reshape(k, 4, 4)
+        ju, mu = np.triu_indices(k, 1)
+        Y = np.concatenate([np.zeros((1, k)), E, -E, E[ju] + E[mu]], axis=0)
+        x = np.zeros((Y.shape[0], n), dtype=complex)
+        x[:, pl.start:stop] = Y
+        at = form._member(pl, x)
+        A0, plus, minus, both = at[0], at[1:k + 1], at[k + 1:2 * k + 1], at[2 * k + 1:]
+        A1 = (plus - minus) / 2.0
         Q = np.zeros((k, k, 4, 4), dtype=complex)
-        for j in range(k):
-            Q[j, j] = (plus[j] + minus[j]) / 2.0 - A0
-        for j in range(k):
-            for m in range(j + 1, k):
-                both = at(E[j] + E[m]) - A0 - A1[j] - A1[m] - Q[j, j] - Q[m, m]
-                Q[j, m] = Q[m, j] = both / 2.0
+        Q[np.arange(k), np.arange(k)] = (plus + minus) / 2.0 - A0
+        diag = Q[np.arange(k), np.arange(k)]
+        cross = (both - A0 - A1[ju] - A1[mu] - diag[ju] - diag[mu]) / 2.0
+        Q[ju, mu] = cross
+        Q[mu, ju] = cross
         out.append((A0, A1, Q, slice(pl.start, stop)))
     return out
 
@@ -183,6 +186,39 @@ def _degree(form: Formulation) -> int:
     return max(d, 1)
 
 
+def square_plain(form: Formulation, coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]],
+                 live: np.ndarray, Lam: np.ndarray) -> Poly:
+    """The square system, as written: the live rows combined by Lam, then the unit
+    constraints, the poses rebuilt from the unknowns at every call (`rows`). The
+    reference of `square`."""
+    n = form.nvars
+    need = Lam.shape[0]
+    units = form.units
+
+    def F(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r, J = rows(form, x, coef)
+        r, J = r[:, live], J[:, live]
+        f = np.empty((x.shape[0], n), dtype=complex)
+        Jf = np.zeros((x.shape[0], n, n), dtype=complex)
+        f[:, :need] = r @ Lam.T
+        Jf[:, :need] = np.einsum("em,pmn->pen", Lam, J)
+        for i, u in enumerate(units):
+            f[:, need + i] = np.sum(x[:, u] ** 2, axis=1) - 1.0
+            Jf[:, need + i, u] = 2.0 * x[:, u]
+        return f, Jf
+
+    return F
+
+
+def square(form: Formulation, coef: list[tuple[np.ndarray, np.ndarray, np.ndarray, slice]],
+           live: np.ndarray, Lam: np.ndarray, D: int) -> Expanded:
+    """`square_plain` multiplied out once into monomials (`expansion`) and homogenized
+    for the projective homotopy: at z = (1, x) the same values and Jacobians as
+    `square_plain` at x to rounding (tested), and each equation's true degree for the
+    start system."""
+    return expand(form, coef, live, Lam, D)
+
+
 def enumerate_group(group: Group, neighbours: dict[int, list[tuple[int, Coset]]],
                     node_pose: dict[int, np.ndarray], rng: np.random.Generator) -> Enumeration | None:
     """Every real isolated solution of `group` (see the module), or None when this method
@@ -207,21 +243,8 @@ def enumerate_group(group: Group, neighbours: dict[int, list[tuple[int, Coset]]]
     if paths > MAX_PATHS:
         return None
     Lam = rng.normal(size=(need, live.size)) + 1j * rng.normal(size=(need, live.size))
-    units = form.units
-
-    def F(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        r, J = rows(form, x, coef)
-        r, J = r[:, live], J[:, live]
-        f = np.empty((x.shape[0], n), dtype=complex)
-        Jf = np.zeros((x.shape[0], n, n), dtype=complex)
-        f[:, :need] = r @ Lam.T
-        Jf[:, :need] = np.einsum("em,pmn->pen", Lam, J)
-        for i, u in enumerate(units):
-            f[:, need + i] = np.sum(x[:, u] ** 2, axis=1) - 1.0
-            Jf[:, need + i, u] = 2.0 * x[:, u]
-        return f, Jf
-
-    ends = track(F, [D] * need + [2] * k, rng)
+    F = square(form, coef, live, Lam, D)
+    ends = track(F, F.degrees, rng)
     fits: list[Fit] = []
     hits: list[int] = []
     sysm = group.system
