@@ -265,3 +265,47 @@ def test_the_expanded_system_is_the_plain_one_with_quaternions(monkeypatch: pyte
         scale = (1.0 + float(np.max(np.abs(X)))) ** D * (1.0 + float(np.max(np.abs(Lam))))
         assert np.max(np.abs(f - f0)) < 1e-9 * scale and np.max(np.abs(J[:, :, 1:] - J0)) < 1e-9 * scale
         assert all(d <= D for d in fast.degrees)
+
+
+FIXTURE_321 = """FIXTURE = BODY/
+  BASE = FACE/ 0,0,0, 0,0,1
+  SIDE = FACE/ 0,0,0, 0,1,0
+  END  = FACE/ 0,0,0, 1,0,0
+TERBOD
+BLOCK = BODY/
+  B1 = VERTEX/ 10,10,0
+  B2 = VERTEX/ 90,10,0
+  B3 = VERTEX/ 50,50,0
+  S1 = VERTEX/ 20,0,10
+  S2 = VERTEX/ 80,0,10
+  E1 = VERTEX/ 0,30,20
+TERBOD
+FIX / FIXTURE
+AGAINST / BASE OF FIXTURE, B1 OF BLOCK
+AGAINST / BASE OF FIXTURE, B2 OF BLOCK
+AGAINST / BASE OF FIXTURE, B3 OF BLOCK
+AGAINST / SIDE OF FIXTURE, S1 OF BLOCK
+AGAINST / SIDE OF FIXTURE, S2 OF BLOCK
+AGAINST / END OF FIXTURE, E1 OF BLOCK
+FINI
+"""
+
+
+def test_a_3_2_1_fixture_of_six_vertex_contacts_has_four_solutions_completely() -> None:
+    """Three points on the base plane, two on the side, one on the end: the base plane
+    maps to it face up or face down, the side line runs +x or -x along the side plane:
+    four placements, each a rigid motion, found by the complete enumeration (a single free
+    body: a quaternion and a translation, 128 paths by the true degrees)."""
+    solved = _solve(FIXTURE_321)
+    sol = solved.solution
+    assert sol.branches == 4 and sol.branches_complete
+    rotations = []
+    for k in range(4):
+        s = _solve(FIXTURE_321, branch=k).solution
+        oracle.assert_all_hold(solved.model, _poses(s), tol=1e-9)
+        assert s.dof("BLOCK", 0) == 0
+        rotations.append(np.round(s.pose("BLOCK", 0)[:3, :3]).astype(int))
+    # the four are the identity and the half turns about x, y and z (z up or down, x along
+    # +x or -x), each once
+    expected = [np.diag(d) for d in ((1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1))]
+    assert sorted(r.tobytes() for r in rotations) == sorted(e.tobytes() for e in expected)

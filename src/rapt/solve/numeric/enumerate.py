@@ -20,6 +20,8 @@ polynomial form, or more paths than `MAX_PATHS`).
 """
 from __future__ import annotations
 
+import math
+
 from collections.abc import Sequence
 
 import numpy as np
@@ -36,6 +38,8 @@ from rapt.solve.numeric.polynomial import Formulation, formulate
 __all__ = ["Enumeration", "enumerate_group", "MAX_PATHS"]
 
 MAX_PATHS = 1024
+EXPAND_TO_COUNT = 8        # unknowns up to which a group is multiplied out to count its paths
+                           # by the true degrees when the degree bound gives too many
 SINGULAR_REAL_TOL = 1e-3   # an endpoint with imaginary parts below this (relative) may be real
 SAME_ROOT = 1e-4           # two polished roots closer than this (mm / L, rad) are one (a
 #                            double root is polished only to about the square root of rounding)
@@ -239,11 +243,14 @@ def enumerate_group(group: Group, neighbours: dict[int, list[tuple[int, Coset]]]
     if live.size < need:
         return None                         # freedom left: no isolated solutions to count
     D = _degree(form)
-    paths = D ** need * 2 ** k
-    if paths > MAX_PATHS:
+    if D ** need * 2 ** k > MAX_PATHS and n > EXPAND_TO_COUNT:
         return None
     Lam = rng.normal(size=(need, live.size)) + 1j * rng.normal(size=(need, live.size))
     F = square(form, coef, live, Lam, D)
+    # the start system has one path per product of the true degrees (a single body's
+    # quaternion and translation: degree 2 each where the bound says 4)
+    if math.prod(F.degrees) > MAX_PATHS:
+        return None
     ends = track(F, F.degrees, rng)
     fits: list[Fit] = []
     hits: list[int] = []
