@@ -138,8 +138,14 @@ def solve_symbolic(
         i = relation_at.get(v.line)
         size = violation_text(*relation_misfit(model, i, poses)) if i is not None else f"{v.size:.3g}"
         solution.residue.append(msg.RESIDUE_AFTER_SYMBOLIC.format(line=v.line, statement=v.text, size=size))
+    bad_lines = {v.line for v in bad}
     for i in residue.non_coset:
         r = model.relations[i]
+        if not numeric_nodes and r.span.line not in bad_lines:
+            # between bodies the coset relations place with no freedom left, and holding
+            # there: the others imply it, nothing is left for the numeric back end
+            diags.warning(msg.REDUNDANT, r.span, statement=r.text)
+            continue
         solution.residue.append(msg.RESIDUE_NOT_A_COSET.format(line=r.span.line, statement=r.text))
     if explain is not None:
         from rapt.solve.explain import explanations
