@@ -20,9 +20,10 @@ from rapt.reduce.conflicts import emit, minimal_sources
 from rapt.reduce.engine import reduce_network
 from rapt.solve.actions import action_amounts
 from rapt.solve.options import SolveOptions
-from rapt.solve.coupled import (NumericAmount, reduction_probe, report_amount_conflict, report_numeric_amount,
-                                solve_amounts, substituted,
-                               uses_unknown_amounts, with_amounts, with_free_motions)
+from rapt.solve.amount_freedom import amount_freedom, with_amount_freedom
+from rapt.solve.amount_probe import reduction_probe
+from rapt.solve.coupled import (NumericAmount, report_amount_conflict, report_numeric_amount, solve_amounts,
+                                substituted, uses_unknown_amounts, with_amounts)
 from rapt.solve.batch_check import batched_violations
 from rapt.solve.task_tolerance import TaskTolerance, accepting_hint, best_fit, report_misfit, task_tolerance
 from rapt.solve.solver import model_scale, report_residue, solve_symbolic, describe_numeric_freedom
@@ -101,11 +102,16 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
     at their values)."""
     if not uses_unknown_amounts(model):
         return _solve_positions(model, diags, options)
-    scale, _, tol = _tolerances(model, options)
+    scale, within, tol = _tolerances(model, options)
+    probe = reduction_probe(options.max_cycle, tol, scale, options, within)
     try:
-        amounts, left, demands = solve_amounts(model, reduction_probe(options.max_cycle, tol, scale), scale, 0.0)
+        amounts, left, demands, left_lines = solve_amounts(model, probe, scale, 0.0)
     except NumericAmount as e:
         report_numeric_amount(model, e.lines, diags)
+        return None
+    if 0.0 < left < float("inf") and not probe.proved(left_lines):
+        # the numeric back end's search found no value: that proves no conflict
+        report_numeric_amount(model, left_lines, diags, left)
         return None
     if left > 0.0 and (demands or left == float("inf")):
         report_amount_conflict(model, amounts, left, demands, diags)
@@ -120,13 +126,11 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
                        if not (d.code is msg.REDUNDANT.code and d.span is not None and d.span.line in fixing))
     if solution is None:
         return None
-    step = max(1.0, scale) / 10.0
-    for a in amounts.values():
-        if a.dof:
-            moved = _solve_positions(substituted(model, {**values, a.name: a.value + step}), Diagnostics(), options)
-            if moved is not None:
-                solution = with_free_motions(solution, moved, a, step, scale)
-    return with_amounts(solution, model, amounts)
+    solution = with_amounts(solution, model, amounts)
+    found = amount_freedom(model, values, solution, scale) if solution.complete else None
+    if found is not None:
+        solution = with_amount_freedom(solution, amounts, found, scale)
+    return solution
 
 
 def _tolerances(model: Model, options: SolveOptions) -> tuple[float, TaskTolerance | None, Tolerance]:

@@ -110,15 +110,14 @@ def _with_unknown_amount(source: str) -> tuple[str, float] | None:
     return "W = AMOUNT/\n" + source[:m.start(2)] + "W" + source[m.end(2):], float(m.group(2))
 
 
-def test_random_tasks_with_an_action_s_amount_unknown_solve_to_the_amount_they_were_built_with() -> None:
-    """Built from known positions with a known move or turn; the amount made unknown: the
-    solution holds (oracle at the solved W), its DOF are the Jacobian's with W one more
-    unknown, and where the statements fix W it is the amount the task was built with."""
+def _random_amount_tasks(family: str, seeds: range) -> tuple[int, int, int, int, int]:
+    """(tried, fixed, other root, free, stopped) over generated tasks of `family` with their
+    first action's amount made unknown; every solved one held to the oracle (`_solved`)."""
     from tests.support.generator import generate
 
-    tried = fixed = stopped = 0
-    for seed in range(40):
-        task = generate(seed, 6, family="tree", situations=3, with_actions=True)
+    tried = fixed = other = free = stopped = 0
+    for seed in seeds:
+        task = generate(seed, 6, family=family, situations=3, with_actions=True)
         made = _with_unknown_amount(task.source)
         if made is None:
             continue
@@ -127,16 +126,35 @@ def test_random_tasks_with_an_action_s_amount_unknown_solve_to_the_amount_they_w
         first = solve_source(source, f"random-{seed}.rapt")
         codes = [d.code.value for d in first.diagnostics.errors]
         if codes == ["amount-unsupported"]:
-            # its positions need the numeric back end: an honest stop, never a wrong W
-            assert "solved by the numeric back end" in first.diagnostics.errors[0].message
+            # the numeric search found no value: an honest stop, never a wrong W
+            assert "proves no conflict" in first.diagnostics.errors[0].message
             stopped += 1
             continue
         s = _solved(f"random-{seed}.rapt", source)
         w = s.solution.amounts["W"]
-        if w.dof == 0:
+        if w.dof == 1:
+            free += 1
+        elif math.isclose(w.value, built, rel_tol=1e-9, abs_tol=1e-7):
             fixed += 1
-            assert math.isclose(w.value, built, rel_tol=1e-9, abs_tol=1e-7), (seed, w.value, built)
-    assert tried >= 15 and fixed >= 1 and stopped < tried, (tried, fixed, stopped)
+        else:
+            # another isolated value (a turn that meets the statements twice): the solution
+            # holds at it (above), and the task's own value is a solution too
+            other += 1
+            known = solve_source(source.replace("W = AMOUNT/\n", f"W = AMOUNT/ {built!r}\n", 1))
+            assert not known.diagnostics.has_errors, (seed, [d.message for d in known.diagnostics.errors])
+    return tried, fixed, other, free, stopped
+
+
+def test_random_tasks_with_an_action_s_amount_unknown_solve_to_the_amount_they_were_built_with() -> None:
+    """Built from known positions with a known move or turn; the amount made unknown: the
+    solution holds (oracle at the solved W), its DOF are the Jacobian's with W one more
+    unknown, and where the statements fix W it is the amount the task was built with, or
+    another value at which they hold too (the task's own value then solves as well).
+    Positions the numeric back end places are solved with W (the search over the numeric
+    back end's best fits)."""
+    tried, fixed, other, free, stopped = _random_amount_tasks("tree", range(40))
+    assert tried >= 15 and fixed >= 5 and free >= 5 and stopped <= 1 and other <= 2, (
+        tried, fixed, other, free, stopped)
 
 
 def test_an_amount_that_would_need_an_offset_out_of_range_is_an_error_not_a_crash() -> None:

@@ -360,8 +360,11 @@ UNRESOLVED_AFTER_SYMBOLIC = Message("{statement} does not hold after the symboli
 AMOUNT_CONFLICT = Message("no value of {names} satisfies every statement that uses it: {wants} (the best leaves "
                           "a violation of {size})", C.AMOUNT_CONFLICT)
 AMOUNT_NUMERIC = Message("{names} cannot be solved for here: the statements that decide it are solved by the "
-                         "numeric back end (lines {lines}), where an amount is not an unknown yet; give it a "
-                         "value (NAME = AMOUNT/ value)", C.AMOUNT_UNSUPPORTED)
+                         "numeric back end (lines {lines}), which is turned off; give it a value "
+                         "(NAME = AMOUNT/ value)", C.AMOUNT_UNSUPPORTED)
+AMOUNT_NOT_FOUND = Message("no value of {names} was found at which the numeric back end solves the statements of "
+                           "lines {lines} (the best leaves a violation of {size}); its search finding none proves "
+                           "no conflict: give it a value (NAME = AMOUNT/ value)", C.AMOUNT_UNSUPPORTED)
 AMOUNT_DEMAND = Text("{name} is {value} by lines {lines}")
 AMOUNT_DEMAND_MORE = Text("{value} by lines {lines}")
 AMOUNT_NO_DEMAND = Text("no value makes the conflict vanish")

@@ -32,24 +32,15 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-import numpy as np
-
-from rapt.algebra import transforms as tf
-from rapt.algebra.tolerance import Tolerance
 from rapt.diagnostics import Diagnostics, Severity, Span
 from rapt.diagnostics import codes as msg
 from rapt.diagnostics.figures import length_text
 from rapt.model import Model
 from rapt.model.amounts import AmountUse
-from rapt.network.build import build_network
-from rapt.reduce.engine import reduce_network
-from rapt.solve.motions import Freedom
 from rapt.solve.result import Solution, SolvedAmount
-from rapt.solve.solver import solve_symbolic
 
-__all__ = ["Demand", "NumericAmount", "Probe", "SolvedAmount", "reduction_probe", "report_amount_conflict",
-           "report_numeric_amount", "solve_amounts", "substituted", "uses_unknown_amounts", "with_amounts",
-           "with_free_motions"]
+__all__ = ["Demand", "NumericAmount", "Probe", "SolvedAmount", "report_amount_conflict", "report_numeric_amount",
+           "solve_amounts", "substituted", "uses_unknown_amounts", "with_amounts"]
 
 # a probe of one value assignment: (violation, lines of the statements the conflict names)
 Probe = Callable[[Model], tuple[float, tuple[int, ...]]]
@@ -97,10 +88,11 @@ def substituted(model: Model, values: dict[str, float]) -> Model:
 
 
 def solve_amounts(model: Model, probe: Probe, scale: float, tol: float
-                  ) -> tuple[dict[str, SolvedAmount], float, list[Demand]]:
+                  ) -> tuple[dict[str, SolvedAmount], float, list[Demand], tuple[int, ...]]:
     """Every unknown amount used by a statement, solved (see the module). Returns the
-    amounts, the violation left at their values (0 when the program is consistent) and,
-    when one is left, what each conflict demands of the amount that could not be met.
+    amounts, the violation left at their values (0 when the program is consistent),
+    when one is left what each conflict demands of the amount that could not be met, and
+    the lines of the statements the violation left names.
     Raises NumericAmount where a value cannot be judged by the rules (the numeric back end
     would place some bodies)."""
     uses = _uses(model)
@@ -108,6 +100,7 @@ def solve_amounts(model: Model, probe: Probe, scale: float, tol: float
     values = {n: 0.0 for n in names}
     found: dict[str, SolvedAmount] = {}
     left = 0.0
+    left_lines: tuple[int, ...] = ()
     demands: list[Demand] = []
     step = max(1.0, scale) / 10.0
     for _ in range(3):
@@ -131,10 +124,10 @@ def solve_amounts(model: Model, probe: Probe, scale: float, tol: float
             unit = next(unit for u, _, unit in uses if u.amount == name)
             found[name] = SolvedAmount(name, w, 1 if free else 0, () if free else why, mine, unit)
         final = substituted(model, values)
-        left = probe(final)[0] if _in_range(final) else math.inf
+        left, left_lines = probe(final) if _in_range(final) else (math.inf, _OUT_OF_RANGE)
         if left <= tol:
             break
-    return found, left, demands
+    return found, left, demands, left_lines
 
 
 class NumericAmount(Exception):
@@ -243,70 +236,6 @@ def _solve_one(at: At, w0: float, step: float, tol: float
     return best[1], tuple(sorted(fixed_by | set(why))), False, wanted
 
 
-def reduction_probe(max_cycle: int, tol: Tolerance, scale: float) -> Probe:
-    """The violation of a model as the symbolic stage finds it: the reduction's first
-    conflict (mm, and an angle weighed at the task's size), else the largest violation of a
-    coset statement after placement; 0 when it is consistent."""
-
-    def probe(m: Model) -> tuple[float, tuple[int, ...]]:
-        scratch = Diagnostics()
-        net = build_network(m)
-        red = reduce_network(net, scratch, max_cycle=max_cycle, tol=tol, report=False)
-        if red.conflicts:
-            c = red.conflicts[0]
-            return c.linear + c.angular * max(1.0, scale), tuple(sorted({s.line for s in c.sources if s.line}))
-        _, residue = solve_symbolic(m, net, red, scratch, tol, scale)
-        if residue.nodes:
-            # positions the numeric back end would solve: the rules cannot judge this value
-            return math.nan, tuple(sorted({v.line for v in residue.statements}))
-        non_coset = {m.relations[i].span.line for i in residue.non_coset}
-        bad = [v for v in residue.statements if v.line not in non_coset]
-        if not bad:
-            return 0.0, ()
-        return max(v.size for v in bad), tuple(sorted({v.line for v in bad}))
-
-    return probe
-
-
-def with_free_motions(solution: Solution, moved: Solution, amount: SolvedAmount, step: float,
-                      scale: float) -> Solution:
-    """`solution` (at the amount's value) with the motion a free amount gives: each body
-    instance whose pose differs in `moved` (the amount `step` further) keeps one more DOF,
-    shared with the others that move with it."""
-
-    twists: dict[tuple[str, int], np.ndarray] = {}
-    for s, t in zip(solution.situations, moved.situations):
-        for b, p in s.bodies.items():
-            q = t.bodies[b].pose
-            if not np.allclose(p.pose, q, atol=1e-9 * max(1.0, step), rtol=0.0):
-                twists[(b, s.index)] = tf.log(q @ tf.inverse(p.pose)) / step
-    names = tuple(sorted({b for b, _ in twists}))
-    situations = []
-    for s in solution.situations:
-        bodies = {}
-        for b, p in s.bodies.items():
-            xi = twists.get((b, s.index))
-            if xi is None:
-                bodies[b] = p
-                continue
-            f = p.freedom
-            others = tuple(n for n in names if n != b)
-            together = f"{amount.name} free: {' and '.join(names)} move together" if others else \
-                f"{amount.name} free: {b} moves with it"
-            basis = np.vstack([f.twists, xi[None, :]])
-            scaled = basis / np.r_[np.full(3, max(1.0, scale)), np.ones(3)]   # (v / L, w)
-            if np.linalg.matrix_rank(scaled, tol=1e-9) <= f.dof:
-                # the motion the amount gives is one the body has already (another amount's)
-                bodies[b] = replace(p, freedom=replace(f, amounts=(*f.amounts, amount.name)))
-                continue
-            basis.flags.writeable = False
-            text = together if f.dof == 0 else f"{f.describe()}; and {together}"
-            bodies[b] = replace(p, freedom=Freedom(f.dof + 1, text, basis, None, None, others,
-                                                   (*f.amounts, amount.name), f.instantaneous))
-        situations.append(replace(s, bodies=bodies))
-    return replace(solution, situations=situations)
-
-
 def report_amount_conflict(model: Model, amounts: dict[str, SolvedAmount], left: float, demands: list[Demand],
                            diags: Diagnostics) -> None:
     """The error `amount-conflict` at the first use of an amount: what each conflict
@@ -334,10 +263,15 @@ def with_amounts(solution: Solution, model: Model, amounts: dict[str, SolvedAmou
     return replace(solution, amounts=amounts, actions=actions)
 
 
-def report_numeric_amount(model: Model, lines: tuple[int, ...], diags: Diagnostics) -> None:
+def report_numeric_amount(model: Model, lines: tuple[int, ...], diags: Diagnostics,
+                          left: float | None = None) -> None:
     """The error `amount-unsupported` at the first use: the amounts' statements need the
-    numeric back end, where an amount is no unknown yet."""
+    numeric back end, turned off; or (`left`, the least violation it found) its search
+    found no value that solves them, which proves no conflict."""
     first = _first_use(model)
-    names = sorted({u.amount for u, _, _ in _uses(model) if u.amount is not None})
-    diags.error(msg.AMOUNT_NUMERIC, first.span, names=", ".join(names),
-                lines=", ".join(str(x) for x in lines) or "?")
+    names = ", ".join(sorted({u.amount for u, _, _ in _uses(model) if u.amount is not None}))
+    where = ", ".join(str(x) for x in lines) or "?"
+    if left is None:
+        diags.error(msg.AMOUNT_NUMERIC, first.span, names=names, lines=where)
+    else:
+        diags.error(msg.AMOUNT_NOT_FOUND, first.span, names=names, lines=where, size=length_text(left))

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -20,7 +20,8 @@ from rapt.network.graph import WORLD
 from rapt.solve.numeric.branches import (Branch, GroupResult, _distance, combinations, from_enumeration,
                                          order_branches, solve_group)
 from rapt.solve.numeric.enumerate import Enumeration, enumerate_group
-from rapt.solve.numeric.grouping import Group
+from rapt.solve.numeric.grouping import Group, Grouping
+from rapt.solve.numeric.levenberg import Fit
 from rapt.solve.numeric.tolerances import SAME_BRANCH
 from rapt.solve.numeric.conflicts import report_conflict
 from rapt.solve.numeric.grouping import build_groups
@@ -50,36 +51,10 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
                    diags: Diagnostics, options: SolveOptions) -> Solution:
     L = max(1.0, model_scale(model))
     terms = statement_terms(model)
-    grouping = build_groups(model, net, red, solution, residue.nodes, terms, L)
-    groups = grouping.groups
-    rng = np.random.default_rng(options.seed)
-    results: list[GroupResult] = []
-    proofs: list[bool] = []
-    for g in groups:
-        found = _enumerate(g, net, solution, rng) if len(g.roots) <= ENUMERATED_ROOTS else None
-        if found is not None and found.complete and found.fits:
-            results.append(from_enumeration(g, found))
-            proofs.append(False)
-            continue
-        # an enumeration that tracked every path to no real root is checked by the search
-        # before it is called a proof: a root lost to rounding must not become a conflict
-        searched = solve_group(g, options, rng)
-        if found is not None:
-            _merge(searched, g, found)
-        results.append(searched)
-        proofs.append(bool(found is not None and found.complete and not searched.branches))
-
-    current = {k: solution.pose(*k) for k in net.node_of}
-    for res in results:
-        if res.branches:
-            current.update(res.branches[0].poses)
-    failed = [(g, res.best) for g, res in zip(groups, results) if not res.branches]
+    s = _search(model, net, red, solution, residue, options, terms, L)
+    grouping, groups, results, proofs, current, failed, bad = (s.grouping, s.grouping.groups, s.results, s.proofs,
+                                                               s.current, s.failed, s.bad)
     proven = all(p for p, res in zip(proofs, results) if not res.branches)
-    for g, best in failed:
-        current.update(g.system.poses(best.roots, False))
-
-    # statements among settled bodies only: the symbolic placement must already satisfy them
-    bad = [t for t in grouping.fixed_terms if _term_size(t, current, L) > max(FIXED_TOL, accept_tol())]
     if failed or bad:
         for g, _ in failed:
             bad.extend(lin.term for lin in g.system.lins)
@@ -144,6 +119,71 @@ def _solve_residue(model: Model, net: Network, red: Reduction, solution: Solutio
         solution = replace(solution, explanations={**solution.explanations,
                                                    **_explained(groups, poses, options.explain)})
     return _rebuild(solution, poses, freedom, settled, count, pick, L, complete, shared)
+
+
+@dataclass
+class _Searched:
+    """Every group solved (or its best fit where none was found), and what is left."""
+
+    grouping: Grouping
+    results: list[GroupResult]
+    proofs: list[bool]                  # per group: an enumeration proved it has no root
+    current: dict[Key, np.ndarray]      # every instance: the first branch, else the best fit
+    failed: list[tuple[Group, Fit]]     # the groups with no solution, and their best fits
+    bad: list[Term]                     # statements among settled bodies that do not hold
+
+
+def _search(model: Model, net: Network, red: Reduction, solution: Solution, residue: Residue,
+            options: SolveOptions, terms: list[Term], L: float) -> _Searched:
+    """Each group of the residue enumerated or searched (see `solve_residue`)."""
+    grouping = build_groups(model, net, red, solution, residue.nodes, terms, L)
+    groups = grouping.groups
+    rng = np.random.default_rng(options.seed)
+    results: list[GroupResult] = []
+    proofs: list[bool] = []
+    for g in groups:
+        found = _enumerate(g, net, solution, rng) if len(g.roots) <= ENUMERATED_ROOTS else None
+        if found is not None and found.complete and found.fits:
+            results.append(from_enumeration(g, found))
+            proofs.append(False)
+            continue
+        # an enumeration that tracked every path to no real root is checked by the search
+        # before it is called a proof: a root lost to rounding must not become a conflict
+        searched = solve_group(g, options, rng)
+        if found is not None:
+            _merge(searched, g, found)
+        results.append(searched)
+        proofs.append(bool(found is not None and found.complete and not searched.branches))
+
+    current = {k: solution.pose(*k) for k in net.node_of}
+    for res in results:
+        if res.branches:
+            current.update(res.branches[0].poses)
+    failed = [(g, res.best) for g, res in zip(groups, results) if not res.branches]
+    for g, best in failed:
+        current.update(g.system.poses(best.roots, False))
+    # statements among settled bodies only: the symbolic placement must already satisfy them
+    bad = [t for t in grouping.fixed_terms if _term_size(t, current, L) > max(FIXED_TOL, accept_tol())]
+    return _Searched(grouping, results, proofs, current, failed, bad)
+
+
+def residue_violation(model: Model, net: Network, red: Reduction, solution: Solution, residue: Residue,
+                      options: SolveOptions, tolerance: TaskTolerance | None = None
+                      ) -> tuple[float, tuple[int, ...], bool]:
+    """How far the numeric back end is from solving what the symbolic stage left, without
+    writing anything: (the largest residual of the best fits, mm and an angle weighed at
+    the task's size; 0 when every group is solved; the lines of the statements of the
+    groups not solved and of those that do not hold; whether a complete enumeration proved
+    those groups have no solution). For an unknown amount's search (rapt.solve.coupled)."""
+    L = max(1.0, model_scale(model))
+    with single_threaded(), accepting(tolerance.accept(L) if tolerance is not None else ACCEPT_TOL):
+        s = _search(model, net, red, solution, residue, options, statement_terms(model), L)
+    if not s.failed and not s.bad:
+        return 0.0, (), True
+    size = max([best.error for _, best in s.failed] + [_term_size(t, s.current, L) for t in s.bad])
+    lines = {lin.term.line for g, _ in s.failed for lin in g.system.lins} | {t.line for t in s.bad}
+    proven = all(p for p, res in zip(s.proofs, s.results) if not res.branches) and not s.bad
+    return size * L, tuple(sorted(lines)), proven
 
 
 def _enumerate(group: Group, net: Network, solution: Solution, rng: np.random.Generator) -> Enumeration | None:
