@@ -109,7 +109,7 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
     except NumericAmount as e:
         report_numeric_amount(model, e.lines, diags)
         return None
-    if 0.0 < left < float("inf") and not probe.proved(left_lines):
+    if 0.0 < left < float("inf") and demands and not probe.proved(left_lines):
         # the numeric back end's search found no value: that proves no conflict
         report_numeric_amount(model, left_lines, diags, left)
         return None

@@ -91,6 +91,18 @@ KNOWN_ANSWERS: dict[str, dict[str, Any]] = {
                  "on the floor (z = 0), free to slide along y (its origin's y is the reference "
                  "0, as it is placed nearest the identity).",
     },
+    "examples/jaws_on_cylinder.rapt": {
+        "exit": 0,
+        "dof": {(0, "GRIPPER"): 0, (0, "JAW1"): 0, (0, "JAW2"): 0, (0, "ROD"): 1},
+        "poses": {(0, "GRIPPER"): I, (0, "JAW1"): _t(12.5, 0.0, 0.0), (0, "JAW2"): _t(-12.5, 0.0, 0.0)},
+        "origins": {(0, "ROD"): [0.0, -30.0, 12.5]},
+        "conflict_lines": [],
+        "notes": "The jaws' inner faces lie at x = W and x = -W; the rod, radius 12.5, touches "
+                 "both and the floor: its axis is parallel to all three faces (along y), at "
+                 "x = W - 12.5 = 12.5 - W, so x = 0 and W = 12.5, and at z = 12.5; its end "
+                 "against the stop (y = -30) puts its origin at (0, -30, 12.5); it may still "
+                 "spin about its axis (dof 1).",
+    },
     "examples/rack_and_pinion.rapt": {
         "exit": 0,
         "dof": {**_all(range(3), "BASE", 0), **_all(range(3), "RACK", 0), **_all(range(3), "PINION", 0)},

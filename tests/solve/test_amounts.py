@@ -48,6 +48,58 @@ def test_the_gripper_jaws_close_equal_and_opposite_on_the_block_and_centre_it() 
     assert not [d for d in s.diagnostics if d.code.value == "redundant"]
 
 
+def test_the_jaws_close_on_a_rod_the_numeric_back_end_places_and_w_is_its_radius() -> None:
+    s = _solved(ROOT / "examples" / "jaws_on_cylinder.rapt")
+    sol = s.solution
+    w = sol.amounts["W"]
+    assert w.dof == 0 and math.isclose(w.value, 12.5, rel_tol=1e-9)     # the rod's radius
+    assert w.fixed_by == (51, 52, 53, 54)                                 # the rod's contacts
+    np.testing.assert_allclose(sol.pose("JAW1", 0)[:3, 3], (12.5, 0, 0), atol=1e-9)
+    np.testing.assert_allclose(sol.pose("JAW2", 0)[:3, 3], (-12.5, 0, 0), atol=1e-9)
+    rod = sol.pose("ROD", 0)
+    np.testing.assert_allclose(rod[:3, 3], (0, -30, 12.5), atol=1e-7)     # centred, on the floor
+    np.testing.assert_allclose(np.abs(rod[:3, 2]), (0, 1, 0), atol=1e-9)  # its axis along y
+    assert (sol.dof("JAW1", 0), sol.dof("JAW2", 0), sol.dof("ROD", 0)) == (0, 0, 1)
+    assert sol.placement("ROD", 0).method.value == "numeric"
+    assert not [d for d in s.diagnostics if d.code.value == "redundant"]
+    out = io.StringIO()
+    assert main(["solve", str(ROOT / "examples" / "jaws_on_cylinder.rapt"), "--explain", "W"], stdout=out,
+                stderr=io.StringIO()) == 0
+    assert "W = 12.5 mm: the one value at which these statements hold together" in out.getvalue()
+    assert "line 54: AGAINST / BARREL OF ROD, INNER OF JAW2" in out.getvalue()
+
+
+def test_jaws_at_2w_plus_3_meet_the_rod_where_the_amount_is_half_what_is_left() -> None:
+    src = (ROOT / "examples" / "jaws_on_cylinder.rapt").read_text()
+    src = src.replace("OFFSET, W\n", "OFFSET, 2*W + 3\n").replace("OFFSET, -W\n", "OFFSET, -2*W - 3\n")
+    s = _solved("jaws2.rapt", src)
+    assert math.isclose(s.solution.amounts["W"].value, (12.5 - 3) / 2, rel_tol=1e-9)
+
+
+def test_a_rule_that_wants_another_w_than_the_rod_is_an_amount_conflict_naming_both() -> None:
+    src = (ROOT / "examples" / "jaws_on_cylinder.rapt").read_text().replace(
+        "FINI", "COPLANAR / BACK OF JAW1, MID OF GRIPPER, OFFSET, 20\nFINI")
+    s = solve_source(src, "jaws3.rapt")
+    (err,) = s.diagnostics.errors
+    assert err.code.value == "amount-conflict"
+    assert "W is 20 by lines 45, 46, 47, 55 and 12.5 by lines 51, 52, 53, 54" in err.message
+
+
+def test_jaws_40_apart_whatever_w_is_are_the_ordinary_conflict_not_the_amount_s() -> None:
+    src = (ROOT / "examples" / "jaws_on_cylinder.rapt").read_text().replace("OFFSET, -W\n", "OFFSET, W - 40\n")
+    s = solve_source(src, "jaws4.rapt")
+    assert [d.code.value for d in s.diagnostics.errors] == ["inconsistent"]
+
+
+def test_without_the_numeric_back_end_the_amount_is_unsupported_not_guessed() -> None:
+    from rapt.solve.options import SolveOptions
+
+    s = solve_source((ROOT / "examples" / "jaws_on_cylinder.rapt").read_text(), "j.rapt",
+                     SolveOptions(numeric=False))
+    (err,) = s.diagnostics.errors
+    assert err.code.value == "amount-unsupported" and "turned off" in err.message
+
+
 def test_the_pinion_turns_twice_the_rack_s_travel_in_degrees() -> None:
     s = _solved(ROOT / "examples" / "rack_and_pinion.rapt")
     sol = s.solution

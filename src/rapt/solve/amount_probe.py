@@ -44,8 +44,16 @@ class ModelProbe:
         self.within = within
         self.numeric = False
         self.unproven: dict[tuple[int, ...], bool] = {}
+        self._seen: dict[object, tuple[float, tuple[int, ...]]] = {}
 
     def __call__(self, m: Model) -> tuple[float, tuple[int, ...]]:
+        # the trials differ only in the relations kept and the evaluated amounts
+        key = (tuple((r.span.line, r.offset) for r in m.relations), tuple(a.amount for a in m.actions))
+        if key not in self._seen:
+            self._seen[key] = self._probe(m)
+        return self._seen[key]
+
+    def _probe(self, m: Model) -> tuple[float, tuple[int, ...]]:
         scratch = Diagnostics()
         net = build_network(m)
         red = reduce_network(net, scratch, max_cycle=self.max_cycle, tol=self.tol, report=False)

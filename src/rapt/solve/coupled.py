@@ -167,10 +167,12 @@ def _root_on(at: At, w: float, v: float, why: tuple[int, ...], step: float,
     cur_w, cur_v, h = w, v, step
     for _ in range(40):
         best = (cur_v, cur_w)
+        consistent = 0
         for w2 in (cur_w + h, cur_w - h):
             v2, why2 = at(w2, keep)
             if v2 == 0.0 and keep is None:
                 return [w2]
+            consistent += v2 == 0.0
             if why2 != why:
                 continue                        # another conflict (or, on a part, none): no sample
             best = min(best, (v2, w2))
@@ -187,6 +189,8 @@ def _root_on(at: At, w: float, v: float, why: tuple[int, ...], step: float,
                     return [c]      # this conflict's root, where another conflict stands
                 if whyc == why:
                     best = min(best, (vc, c))
+        if keep is not None and consistent == 2 and cur_w == w:
+            break           # the conflict's own statements hold on either side: it needs the others
         if best[1] != cur_w:
             h = max(abs(best[1] - cur_w), 1e-12 * max(1.0, abs(best[1])))
             cur_v, cur_w = best

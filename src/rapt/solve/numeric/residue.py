@@ -134,14 +134,23 @@ class _Searched:
 
 
 def _search(model: Model, net: Network, red: Reduction, solution: Solution, residue: Residue,
-            options: SolveOptions, terms: list[Term], L: float) -> _Searched:
-    """Each group of the residue enumerated or searched (see `solve_residue`)."""
+            options: SolveOptions, terms: list[Term], L: float, probe: bool = False) -> _Searched:
+    """Each group of the residue enumerated or searched (see `solve_residue`). With `probe`
+    (only whether a solution exists matters) a group is searched first, and enumerated
+    only when the search finds nothing, for the proof."""
     grouping = build_groups(model, net, red, solution, residue.nodes, terms, L)
     groups = grouping.groups
     rng = np.random.default_rng(options.seed)
     results: list[GroupResult] = []
     proofs: list[bool] = []
     for g in groups:
+        if probe:
+            searched = solve_group(g, options, rng)
+            found = _enumerate(g, net, solution, rng) if not searched.branches and len(
+                g.roots) <= ENUMERATED_ROOTS else None
+            results.append(searched)
+            proofs.append(bool(found is not None and found.complete and not found.fits))
+            continue
         found = _enumerate(g, net, solution, rng) if len(g.roots) <= ENUMERATED_ROOTS else None
         if found is not None and found.complete and found.fits:
             results.append(from_enumeration(g, found))
@@ -177,7 +186,7 @@ def residue_violation(model: Model, net: Network, red: Reduction, solution: Solu
     those groups have no solution). For an unknown amount's search (rapt.solve.coupled)."""
     L = max(1.0, model_scale(model))
     with single_threaded(), accepting(tolerance.accept(L) if tolerance is not None else ACCEPT_TOL):
-        s = _search(model, net, red, solution, residue, options, statement_terms(model), L)
+        s = _search(model, net, red, solution, residue, options, statement_terms(model), L, probe=True)
     if not s.failed and not s.bad:
         return 0.0, (), True
     size = max([best.error for _, best in s.failed] + [_term_size(t, s.current, L) for t in s.bad])
