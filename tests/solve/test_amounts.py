@@ -209,6 +209,36 @@ def test_random_tasks_with_an_action_s_amount_unknown_solve_to_the_amount_they_w
         tried, fixed, other, free, stopped)
 
 
+def test_random_mixed_tasks_with_an_offset_made_an_amount_solve_with_the_numeric_back_end() -> None:
+    """Generated with non-coset contacts (face against shaft, edge, vertex, V-grooves), so
+    the numeric back end places most of them; a face-to-face AGAINST or COPLANAR gets
+    `OFFSET, 2*W - 15` (it held at offset 0: W = 7.5 where the statements fix it). Every
+    answer is held to the oracle at the solved W, its DOF to the Jacobian with W a column."""
+    import re
+
+    from tests.support.generator import ALL_KINDS, generate
+
+    tried = fixed = free = numeric = 0
+    for seed in range(20):
+        task = generate(seed, 5, kinds=ALL_KINDS, family="mix")
+        m = re.search(r"^((?:AGAINST|COPLANAR) / FC\d+ OF \w+, FC\d+ OF \w+)$", task.source, re.M)
+        if m is None:
+            continue
+        tried += 1
+        source = "W = AMOUNT/\n" + task.source[:m.end(1)] + ", OFFSET, 2*W - 15" + task.source[m.end(1):]
+        s = _solved(f"offset-{seed}.rapt", source)
+        sol = s.solution
+        numeric += any(p.method.value == "numeric" for sit in sol.situations for p in sit.bodies.values())
+        w = sol.amounts["W"]
+        if w.dof == 0:
+            fixed += 1
+            assert math.isclose(w.value, 7.5, rel_tol=1e-9), (seed, w.value)
+        else:
+            free += 1
+    assert tried >= 15 and numeric >= tried - 3 and fixed >= 1 and fixed + free == tried, (tried, numeric, fixed,
+                                                                                             free)
+
+
 def test_an_amount_that_would_need_an_offset_out_of_range_is_an_error_not_a_crash() -> None:
     src = (ROOT / "examples" / "gripper_jaws.rapt").read_text().replace("OFFSET, W\n", "OFFSET, W + 1e300\n")
     s = solve_source(src, "g.rapt")
