@@ -20,7 +20,7 @@ from rapt.reduce.conflicts import emit, minimal_sources
 from rapt.reduce.engine import reduce_network
 from rapt.solve.actions import action_amounts
 from rapt.solve.options import SolveOptions
-from rapt.solve.amount_freedom import amount_freedom, with_amount_freedom
+from rapt.solve.amount_freedom import amount_freedom, with_amount_freedom, with_free_motions
 from rapt.solve.amount_probe import reduction_probe
 from rapt.solve.coupled import (NumericAmount, report_amount_conflict, report_numeric_amount, solve_amounts,
                                 substituted, uses_unknown_amounts, with_amounts)
@@ -129,7 +129,13 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
     solution = with_amounts(solution, model, amounts)
     found = amount_freedom(model, values, solution, scale) if solution.complete else None
     if found is not None:
-        solution = with_amount_freedom(solution, amounts, found, scale)
+        return with_amount_freedom(solution, amounts, found, scale)
+    step = max(1.0, scale) / 10.0
+    for a in amounts.values():
+        if a.dof:
+            moved = _solve_positions(substituted(model, {**values, a.name: a.value + step}), Diagnostics(), options)
+            if moved is not None:
+                solution = with_free_motions(solution, moved, a, step, scale)
     return solution
 
 

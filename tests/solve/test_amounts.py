@@ -10,6 +10,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from rapt import solve_source
 from rapt.cli import main
@@ -120,7 +121,11 @@ def test_the_pinion_turns_twice_the_rack_s_travel_in_degrees() -> None:
     assert "line 50: AGAINST / FRONT OF RACK, STOP OF BASE" in out.getvalue()
 
 
-def test_jaws_with_nothing_between_them_share_one_free_motion() -> None:
+@pytest.mark.parametrize("dense", [True, False], ids=["jacobian", "fallback-step"])
+def test_jaws_with_nothing_between_them_share_one_free_motion(dense: bool, monkeypatch: pytest.MonkeyPatch) -> None:
+    if not dense:
+        # too many instances tied to W to count densely: the motion read from a second solve
+        monkeypatch.setattr("rapt.solve.amount_freedom._DENSE_COLS", 0)
     src = (ROOT / "examples" / "gripper_jaws.rapt").read_text()
     i = src.index("BLOCK = BODY/")
     src = src[:i] + src[src.index("TERBOD", i) + 7:]

@@ -24,6 +24,7 @@ from dataclasses import replace
 import numpy as np
 import scipy.sparse as sp
 
+from rapt.algebra import transforms as tf
 from rapt.model import Model
 from rapt.solve.check import Key, statement_terms
 from rapt.solve.jacobians import linearize
@@ -33,7 +34,7 @@ from rapt.solve.numeric.system import System
 from rapt.solve.numeric.tolerances import BLOCK_TOL
 from rapt.solve.result import Solution, SolvedAmount
 
-__all__ = ["AmountFreedom", "amount_freedom", "with_amount_freedom"]
+__all__ = ["AmountFreedom", "amount_freedom", "with_amount_freedom", "with_free_motions"]
 
 _DENSE_COLS = 1200      # the instances tied to the amounts are counted up to this many columns
 _STEP = 1e-4            # the central difference along an amount (mm or degrees)
@@ -174,3 +175,46 @@ def with_amount_freedom(solution: Solution, amounts: dict[str, SolvedAmount], fo
     amounts_out = {n: (replace(a, dof=found.dof[n], fixed_by=() if found.dof[n] else a.fixed_by)
                        if n in found.dof else a) for n, a in amounts.items()}
     return replace(solution, situations=situations, amounts=amounts_out)
+
+
+def with_free_motions(solution: Solution, moved: Solution, amount: SolvedAmount, step: float,
+                      scale: float) -> Solution:
+    """The fallback where the amounts tie too many instances to count densely
+    (`amount_freedom` is None): `solution` (at the amount's value) with the motion a free
+    amount gives, read from `moved` (solved again with the amount `step` further): each
+    body instance whose pose differs keeps one more DOF where that motion is not one of its
+    own twists, shared with the others that move with it. Right where the bodies' twists
+    are their first-order freedom and the step moves only what the amount drives (the
+    symbolic placement, nearest the reference)."""
+
+    twists: dict[tuple[str, int], np.ndarray] = {}
+    for s, t in zip(solution.situations, moved.situations):
+        for b, p in s.bodies.items():
+            q = t.bodies[b].pose
+            if not np.allclose(p.pose, q, atol=1e-9 * max(1.0, step), rtol=0.0):
+                twists[(b, s.index)] = tf.log(q @ tf.inverse(p.pose)) / step
+    names = tuple(sorted({b for b, _ in twists}))
+    situations = []
+    for s in solution.situations:
+        bodies = {}
+        for b, p in s.bodies.items():
+            xi = twists.get((b, s.index))
+            if xi is None:
+                bodies[b] = p
+                continue
+            f = p.freedom
+            others = tuple(n for n in names if n != b)
+            together = f"{amount.name} free: {' and '.join(names)} move together" if others else \
+                f"{amount.name} free: {b} moves with it"
+            basis = np.vstack([f.twists, xi[None, :]])
+            scaled = basis / np.r_[np.full(3, max(1.0, scale)), np.ones(3)]   # (v / L, w)
+            if np.linalg.matrix_rank(scaled, tol=1e-9) <= f.dof:
+                # the motion the amount gives is one the body has already (another amount's)
+                bodies[b] = replace(p, freedom=replace(f, amounts=(*f.amounts, amount.name)))
+                continue
+            basis.flags.writeable = False
+            text = together if f.dof == 0 else f"{f.describe()}; and {together}"
+            bodies[b] = replace(p, freedom=Freedom(f.dof + 1, text, basis, None, None, others,
+                                                   (*f.amounts, amount.name), f.instantaneous))
+        situations.append(replace(s, bodies=bodies))
+    return replace(solution, situations=situations)
