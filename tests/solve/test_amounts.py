@@ -141,6 +141,19 @@ def test_jaws_with_nothing_between_them_share_one_free_motion(dense: bool, monke
     np.testing.assert_allclose(f2.twists[-1][:3], (-1, 0, 0), atol=1e-9)
 
 
+def test_an_amount_in_a_program_of_many_bodies_counts_the_instances_it_ties() -> None:
+    """80 more plates (a sparse Jacobian over every instance): W's freedom is read on the
+    jaws and the block alone; the plates keep theirs."""
+    src = (ROOT / "examples" / "gripper_jaws.rapt").read_text()
+    plates = "".join(f"P{i} = BODY/\n  BOT = FACE/ 0, 0, 0, 0, 0, -1\nTERBOD\n" for i in range(80))
+    rests = "".join(f"AGAINST / BOT OF P{i}, TOP OF GRIPPER\n" for i in range(80))
+    src = src.replace("FIX / GRIPPER\n", plates + "FIX / GRIPPER\n" + rests)
+    s = _solved("many.rapt", src)
+    sol = s.solution
+    assert (sol.amounts["W"].value, sol.amounts["W"].dof) == (15.0, 0)
+    assert (sol.dof("BLOCK", 0), sol.dof("P0", 0), sol.dof("P79", 0)) == (1, 3, 3)
+
+
 def test_two_uses_that_want_different_values_are_an_amount_conflict_naming_both() -> None:
     path = ROOT / "tests" / "data" / "tasks" / "amount_conflict.rapt"
     s = solve_source(path.read_text(), str(path))

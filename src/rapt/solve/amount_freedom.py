@@ -79,8 +79,7 @@ def amount_freedom(model: Model, values: dict[str, float], solution: Solution, s
     if 6 * len(members) > _DENSE_COLS:
         return None
     pose_cols = np.concatenate([np.arange(6 * i, 6 * i + 6) for i in members]) if members else np.zeros(0, int)
-    Jd = Jall.toarray() if isinstance(Jall, sp.csr_matrix) else Jall
-    J = Jd[np.ix_(rows, pose_cols)]
+    J = (Jall[rows][:, pose_cols].toarray() if isinstance(Jall, sp.csr_matrix) else Jall[np.ix_(rows, pose_cols)])
     A = Aall[rows]
     norms = np.maximum(np.linalg.norm(A, axis=0), 1e-300)
     N0 = null_basis(J)
