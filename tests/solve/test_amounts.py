@@ -215,6 +215,24 @@ def _random_amount_tasks(family: str, seeds: range) -> tuple[int, int, int, int,
     return tried, fixed, other, free, stopped
 
 
+def test_a_turn_the_search_finds_at_one_value_but_free_within_a_range_is_free_with_its_shared_dof() -> None:
+    """Random tree seed 0: the numeric back end places the bodies; TWIST / B2 by W is met at
+    some values and not at 0, so the search stops at one it finds consistent; W's column
+    lies in the span of the bodies' motions there: W free, and B2 and B4 gain the DOF the
+    Jacobian with W a column counts (a DOF at fixed W was the wrong count)."""
+    from tests.support.generator import generate
+
+    made = _with_unknown_amount(generate(0, 6, family="tree", situations=3, with_actions=True).source)
+    assert made is not None
+    s = _solved("random-0.rapt", made[0])
+    sol = s.solution
+    w = sol.amounts["W"]
+    assert w.dof == 1 and w.fixed_by == ()
+    assert (sol.dof("B2", 0), sol.dof("B4", 0)) == (3, 3)
+    assert sol.placement("B2", 0).freedom.amounts == ("W",)
+    assert "W free: B2 and B4 move together" in sol.placement("B2", 0).freedom.describe()
+
+
 def test_random_tasks_with_an_action_s_amount_unknown_solve_to_the_amount_they_were_built_with() -> None:
     """Built from known positions with a known move or turn; the amount made unknown: the
     solution holds (oracle at the solved W), its DOF are the Jacobian's with W one more

@@ -1,26 +1,32 @@
-"""Unknown amounts (`W = AMOUNT/`): the coupled parameters, solved over the symbolic rules.
+"""Unknown amounts (`W = AMOUNT/`): the coupled parameters, solved by a search over the values.
 
 A program that uses an unknown amount W (`MOVE ..., PARLEL, ..., k*W + c`, `TWIST ...,
 k*W + c`, `..., OFFSET, k*W + c`) is, for each value w of W, an ordinary program: the
-model with every use evaluated at w (`substituted`). Its consistency is read from the
-reduction: `violation(w)` is the size of the conflict the rules find (mm, an angle weighed
-at the task's size), 0 where there is none. The statements are linear in W, and a conflict
-of coset relations is the distance between two cosets, so along W the violation is
-|a (w - w*)| near a consistent w*: two samples give the candidates for w* exactly (the root
-of the line through them, or the point between them), each checked by reducing again; where
-the violation is not affine (an angle off as a turn goes on) the same step from the best
-point so far is a secant search; where another conflict stands at the root of the first,
-its root is found in turn, on its own statements. The result:
+model with every use evaluated at w (`substituted`). Its consistency is read by a probe
+(rapt.solve.amount_probe): `violation(w)` is the size of the conflict the rules find (mm,
+an angle weighed at the task's size), or, where they leave positions to the numeric back
+end, the largest residual of its best fit; 0 where there is none. The statements are
+linear in W, and a conflict of coset relations is the distance between two cosets (the
+least-squares residual of a regular system moved off its solution), so along W the
+violation is |a (w - w*)| near a consistent w*: two samples give the candidates for w*
+(the root of the line through them, or the point between them), each checked by solving
+again; where the violation is not affine (an angle off as a turn goes on) the same step
+from the best point so far is a secant search; where another conflict stands at the root
+of the first, its root is found in turn, on its own statements. The result:
 
 - W is fixed (some w* makes the program consistent, and a second sample away from it does
   not): its value, dof 0, and the statements the conflict named away from w* (what fixed
   it: `--explain W`);
-- W is free (every sample is consistent): dof 1; the program is solved at W = 0, and the
-  bodies that move with W share that one motion (`free_motion`: their twists as W moves);
+- W is free (every sample is consistent): dof 1; the program is solved at W = 0;
 - no value works: the error `amount-conflict` naming what each conflict demands ("W is 15
-  by lines 45, 47 and 20 by lines 45, 50");
-- the rules cannot judge a value (the numeric back end would place some bodies): the error
-  `amount-unsupported` (`NumericAmount`), never a guess.
+  by lines 45, 47 and 20 by lines 45, 50"); where only a numeric search that found nothing
+  stands behind it, `amount-unsupported` instead (`report_numeric_amount`): no proof;
+- the probe cannot judge a value (the numeric back end turned off where it would place
+  some bodies): the error `amount-unsupported` (`NumericAmount`), never a guess.
+
+Fixed or free is then read again, to first order, from the Jacobian at the solution with
+W one more column (rapt.solve.amount_freedom), which also gives the bodies that move with
+a free W their shared motion: a search can call W fixed where it is free within a range.
 
 Several unknown amounts are solved one after another, each with the others at their
 current values, for at most three rounds (affine couplings between amounts that fix
