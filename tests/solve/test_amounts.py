@@ -154,6 +154,25 @@ def test_an_amount_in_a_program_of_many_bodies_counts_the_instances_it_ties() ->
     assert (sol.dof("BLOCK", 0), sol.dof("P0", 0), sol.dof("P79", 0)) == (1, 3, 3)
 
 
+def test_an_amount_only_turns_use_is_given_the_whole_turns_nearest_zero() -> None:
+    """A probe that holds at 200 degrees plus whole turns: the search's root (200) is given
+    as -160, the same positions, checked by the probe."""
+    from rapt.solve.coupled import solve_amounts
+
+    src = (ROOT / "examples" / "knob_twist.rapt").read_text()
+    src = "W = AMOUNT/\n" + src.replace("TWIST / KNOB, BORE OF KNOB    ", "TWIST / KNOB, BORE OF KNOB, W")
+    model = solve_source(src, "k.rapt").model
+    assert model is not None
+
+    def probe(m):  # type: ignore[no-untyped-def]
+        a = [x.amount for x in m.actions if x.amount is not None][-1]
+        off = abs((a - 200.0 + 180.0) % 360.0 - 180.0)
+        return (0.0, ()) if off < 1e-9 else (off, (40,))
+
+    amounts, left, _, _ = solve_amounts(model, probe, 1.0, 0.0)
+    assert left == 0.0 and math.isclose(amounts["W"].value, -160.0, abs_tol=1e-9) and amounts["W"].dof == 0
+
+
 def test_two_uses_that_want_different_values_are_an_amount_conflict_naming_both() -> None:
     path = ROOT / "tests" / "data" / "tasks" / "amount_conflict.rapt"
     s = solve_source(path.read_text(), str(path))

@@ -124,6 +124,12 @@ def solve_amounts(model: Model, probe: Probe, scale: float, tol: float
                 return v, lines
 
             w, why, free, wanted = _solve_one(at, values[name], step, tol)
+            period = _turn_period(name, uses)
+            if not free and period is not None and abs(w) > period / 2:
+                # only turns use it: the same positions a whole number of turns nearer 0
+                near = w - period * round(w / period)
+                if at(near, None)[0] <= tol:
+                    w = near
             values[name] = w
             demands += [Demand(name, value, lines) for value, lines in wanted]
             mine = tuple(sorted({line for u, line, _ in uses if u.amount == name}))
@@ -134,6 +140,16 @@ def solve_amounts(model: Model, probe: Probe, scale: float, tol: float
         if left <= tol:
             break
     return found, left, demands, left_lines
+
+
+def _turn_period(name: str, uses: list[tuple[AmountUse, int, str]]) -> float | None:
+    """The change of `name` that turns every use a whole number of turns (360 / |k| where
+    every use is a TWIST by k*W + c, the same |k|); None where some use is no turn."""
+    mine = [(u, unit) for u, _, unit in uses if u.amount == name]
+    ks = {abs(u.scale) for u, _ in mine}
+    if not mine or any(unit != "deg" for _, unit in mine) or len(ks) != 1 or 0.0 in ks:
+        return None
+    return 360.0 / ks.pop()
 
 
 class NumericAmount(Exception):
