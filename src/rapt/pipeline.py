@@ -128,6 +128,15 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
         return None
     solution = with_amounts(solution, model, amounts)
     found = amount_freedom(model, values, solution, scale) if solution.complete else None
+    if found is not None and any(found.correction.values()) and _numeric(solution):
+        # found from a fit accepted within a tolerance: one step nearer the root, kept if
+        # the statements hold better there
+        near = {n: v + found.correction.get(n, 0.0) for n, v in values.items()}
+        again = _solve_positions(substituted(model, near), Diagnostics(), options)
+        better = amount_freedom(model, near, again, scale) if again is not None and again.complete else None
+        if again is not None and better is not None and better.misfit < found.misfit:
+            amounts = {n: replace(a, value=near[n]) for n, a in amounts.items()}
+            solution, found = with_amounts(again, model, amounts), better
     if found is not None:
         return with_amount_freedom(solution, amounts, found, scale)
     step = max(1.0, scale) / 10.0
@@ -137,6 +146,11 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
             if moved is not None:
                 solution = with_free_motions(solution, moved, a, step, scale)
     return solution
+
+
+def _numeric(solution: Solution) -> bool:
+    """Whether the numeric back end placed some body instance of `solution`."""
+    return any(p.method is Method.NUMERIC for s in solution.situations for p in s.bodies.values())
 
 
 def _tolerances(model: Model, options: SolveOptions) -> tuple[float, TaskTolerance | None, Tolerance]:

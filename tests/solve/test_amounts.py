@@ -77,6 +77,22 @@ def test_jaws_at_2w_plus_3_meet_the_rod_where_the_amount_is_half_what_is_left() 
     assert math.isclose(s.solution.amounts["W"].value, (12.5 - 3) / 2, rel_tol=1e-9)
 
 
+def test_the_correction_of_a_fixed_amount_is_the_step_back_to_its_root() -> None:
+    """At the rod's solution with W read 1e-6 off, the least-squares step of the linearised
+    statements (poses and W together) takes W back to 12.5; the amount stays fixed."""
+    from rapt.solve.amount_freedom import amount_freedom
+    from rapt.solve.solver import model_scale
+
+    s = _solved(ROOT / "examples" / "jaws_on_cylinder.rapt")
+    assert s.model is not None and s.solution is not None
+    found = amount_freedom(s.model, {"W": 12.5 + 1e-6}, s.solution, model_scale(s.model))
+    assert found is not None and found.dof == {"W": 0}
+    assert math.isclose(found.correction["W"], -1e-6, rel_tol=1e-6)
+    assert found.misfit > 0.0
+    at_root = amount_freedom(s.model, {"W": 12.5}, s.solution, model_scale(s.model))
+    assert at_root is not None and at_root.misfit < found.misfit and abs(at_root.correction["W"]) < 1e-12
+
+
 def test_a_rule_that_wants_another_w_than_the_rod_is_an_amount_conflict_naming_both() -> None:
     src = (ROOT / "examples" / "jaws_on_cylinder.rapt").read_text().replace(
         "FINI", "COPLANAR / BACK OF JAW1, MID OF GRIPPER, OFFSET, 20\nFINI")

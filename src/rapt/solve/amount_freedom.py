@@ -45,12 +45,18 @@ class AmountFreedom:
     """`dof` per amount; `gain[(body, situation)]`: the DOF the instance gains from the
     amounts (its block of the null space with the amounts' columns, less without them);
     `motions[(body, situation)]`: the world twists (rows (v, w), v in mm, per unit of the
-    free combinations) the instance makes as the amounts move."""
+    free combinations) the instance makes as the amounts move. A numeric solution is
+    accepted within a tolerance, and a fixed amount found from it is as near its root as
+    that allows: `correction` is the least-squares step of the linearised statements,
+    poses and amounts together, towards the root (`misfit` says how near it is now)."""
 
-    def __init__(self, dof: dict[str, int], gain: dict[Key, int], motions: dict[Key, np.ndarray]) -> None:
+    def __init__(self, dof: dict[str, int], gain: dict[Key, int], motions: dict[Key, np.ndarray],
+                 correction: dict[str, float], misfit: float) -> None:
         self.dof = dof
         self.gain = gain
         self.motions = motions
+        self.correction = correction    # per fixed amount: the Gauss-Newton step to its root
+        self.misfit = misfit            # the largest scaled residual of the statements there
 
 
 def _system(model: Model, keys: list[Key], L: float) -> System:
@@ -68,7 +74,7 @@ def amount_freedom(model: Model, values: dict[str, float], solution: Solution, s
     keys = [(b, s.index) for s in solution.situations for b in s.bodies]
     roots = [solution.pose(*k) for k in keys]
     names = list(values)
-    _, Jall = _system(substituted(model, values), keys, L).evaluate(roots)
+    rall, Jall = _system(substituted(model, values), keys, L).evaluate(roots)
     cols = []
     for n in names:
         up = _system(substituted(model, {**values, n: values[n] + _STEP}), keys, L).residual(roots)
@@ -105,7 +111,10 @@ def amount_freedom(model: Model, values: dict[str, float], solution: Solution, s
             if np.max(np.abs(block)) > _MOVES:
                 block[:, :3] *= L
                 motions[keys[i]] = block
-    return AmountFreedom(dof, gain, motions)
+    step = _least_squares(np.hstack([J, A]), -rall[rows])[npose:]
+    correction = {n: float(step[i]) for i, n in enumerate(names) if not dof[n]}
+    misfit = float(np.max(np.abs(rall))) if rall.size else 0.0
+    return AmountFreedom(dof, gain, motions, correction, misfit)
 
 
 def _component(J: np.ndarray | sp.csr_matrix, A: np.ndarray, n: int) -> tuple[np.ndarray, list[int]]:
