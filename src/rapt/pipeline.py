@@ -98,8 +98,9 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
 
 def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> Solution | None:
     """Every body's pose in every situation, the amounts of the actions, and the unknown
-    amounts (rapt.solve.coupled: each solved over the symbolic rules, then the positions
-    at their values)."""
+    amounts (rapt.solve.coupled: each found by a search over the symbolic rules and the
+    numeric back end, then the positions at their values; rapt.solve.amount_freedom: the
+    amounts' dof and the motion they give, from the Jacobian with each amount a column)."""
     if not uses_unknown_amounts(model):
         return _solve_positions(model, diags, options)
     scale, within, tol = _tolerances(model, options)
