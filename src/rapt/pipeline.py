@@ -20,9 +20,10 @@ from rapt.reduce.conflicts import emit, minimal_sources
 from rapt.reduce.engine import reduce_network
 from rapt.solve.actions import action_amounts
 from rapt.solve.options import SolveOptions
-from rapt.solve.coupled import (NumericAmount, reduction_probe, report_amount_conflict, report_numeric_amount,
-                                solve_amounts, substituted,
-                               uses_unknown_amounts, with_amounts, with_free_motions)
+from rapt.solve.amount_freedom import amount_freedom, with_amount_freedom, with_free_motions
+from rapt.solve.amount_probe import reduction_probe
+from rapt.solve.coupled import (NumericAmount, report_amount_conflict, report_numeric_amount, solve_amounts,
+                                substituted, uses_unknown_amounts, with_amounts)
 from rapt.solve.batch_check import batched_violations
 from rapt.solve.task_tolerance import TaskTolerance, accepting_hint, best_fit, report_misfit, task_tolerance
 from rapt.solve.solver import model_scale, report_residue, solve_symbolic, describe_numeric_freedom
@@ -97,15 +98,21 @@ def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None =
 
 def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> Solution | None:
     """Every body's pose in every situation, the amounts of the actions, and the unknown
-    amounts (rapt.solve.coupled: each solved over the symbolic rules, then the positions
-    at their values)."""
+    amounts (rapt.solve.coupled: each found by a search over the symbolic rules and the
+    numeric back end, then the positions at their values; rapt.solve.amount_freedom: the
+    amounts' dof and the motion they give, from the Jacobian with each amount a column)."""
     if not uses_unknown_amounts(model):
         return _solve_positions(model, diags, options)
-    scale, _, tol = _tolerances(model, options)
+    scale, within, tol = _tolerances(model, options)
+    probe = reduction_probe(options.max_cycle, tol, scale, options, within)
     try:
-        amounts, left, demands = solve_amounts(model, reduction_probe(options.max_cycle, tol, scale), scale, 0.0)
+        amounts, left, demands, left_lines = solve_amounts(model, probe, scale, 0.0)
     except NumericAmount as e:
         report_numeric_amount(model, e.lines, diags)
+        return None
+    if 0.0 < left < float("inf") and demands and not probe.proved(left_lines):
+        # the numeric back end's search found no value: that proves no conflict
+        report_numeric_amount(model, left_lines, diags, left)
         return None
     if left > 0.0 and (demands or left == float("inf")):
         report_amount_conflict(model, amounts, left, demands, diags)
@@ -120,13 +127,31 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
                        if not (d.code is msg.REDUNDANT.code and d.span is not None and d.span.line in fixing))
     if solution is None:
         return None
+    solution = with_amounts(solution, model, amounts)
+    found = amount_freedom(model, values, solution, scale) if solution.complete else None
+    if found is not None and any(found.correction.values()) and _numeric(solution):
+        # found from a fit accepted within a tolerance: one step nearer the root, kept if
+        # the statements hold better there
+        near = {n: v + found.correction.get(n, 0.0) for n, v in values.items()}
+        again = _solve_positions(substituted(model, near), Diagnostics(), options)
+        better = amount_freedom(model, near, again, scale) if again is not None and again.complete else None
+        if again is not None and better is not None and better.misfit < found.misfit:
+            amounts = {n: replace(a, value=near[n]) for n, a in amounts.items()}
+            solution, found = with_amounts(again, model, amounts), better
+    if found is not None:
+        return with_amount_freedom(solution, amounts, found, scale)
     step = max(1.0, scale) / 10.0
     for a in amounts.values():
         if a.dof:
             moved = _solve_positions(substituted(model, {**values, a.name: a.value + step}), Diagnostics(), options)
             if moved is not None:
                 solution = with_free_motions(solution, moved, a, step, scale)
-    return with_amounts(solution, model, amounts)
+    return solution
+
+
+def _numeric(solution: Solution) -> bool:
+    """Whether the numeric back end placed some body instance of `solution`."""
+    return any(p.method is Method.NUMERIC for s in solution.situations for p in s.bodies.values())
 
 
 def _tolerances(model: Model, options: SolveOptions) -> tuple[float, TaskTolerance | None, Tolerance]:
