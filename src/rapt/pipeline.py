@@ -20,8 +20,6 @@ from rapt.reduce.conflicts import emit, minimal_sources
 from rapt.reduce.engine import reduce_network
 from rapt.solve.actions import action_amounts
 from rapt.solve.options import SolveOptions
-from rapt.solve.amount_freedom import amount_freedom, with_amount_freedom, with_free_motions
-from rapt.solve.amount_probe import reduction_probe
 from rapt.solve.coupled import (NumericAmount, report_amount_conflict, report_numeric_amount, solve_amounts,
                                 substituted, uses_unknown_amounts, with_amounts)
 from rapt.solve.batch_check import batched_violations
@@ -103,6 +101,11 @@ def _solve_bodies(model: Model, diags: Diagnostics, options: SolveOptions) -> So
     amounts' dof and the motion they give, from the Jacobian with each amount a column)."""
     if not uses_unknown_amounts(model):
         return _solve_positions(model, diags, options)
+    # imported here: the amounts' stage reads the numeric back end (numpy's linear
+    # algebra, scipy), which a program without unknown amounts need not load
+    from rapt.solve.amount_freedom import amount_freedom, with_amount_freedom, with_free_motions
+    from rapt.solve.amount_probe import reduction_probe
+
     scale, within, tol = _tolerances(model, options)
     probe = reduction_probe(options.max_cycle, tol, scale, options, within)
     try:
