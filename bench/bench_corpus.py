@@ -11,7 +11,8 @@ its own child process (`solve_source`, default options) under a per-program time
 records:
 
   status     ok / rejected (with the error codes) / timeout / crashed
-  time       wall time of `solve_source` in the child (s); the process's wall time too
+  time       wall time of `solve_source` in the child (s), after an untimed warm-up solve
+             of a 4-body program; the process's wall time too
   branches   `solution.branches` and `branches_complete`
   built      whether the configuration it was built from is among the reported branches:
              the solved poses of the instances in `task.unique` and of those with expected
@@ -147,13 +148,18 @@ def worker(spec: dict, rel_tol: float) -> None:
     from tests.support import oracle
     from tests.support.solved import solution_poses, solved_model
 
+    from tests.support.generator import ALL_KINDS, generate
+
+    # warm-up: the first solve of a process loads the numeric back end; not timed
+    solve_source(generate(0, 4, family="loop", kinds=ALL_KINDS).source, "<warm-up>")
     task = generate_spec(spec)
     keys = sorted(set(task.unique) | {k for k, d in task.expected_dof.items() if d == 0})
     t0 = time.perf_counter()
     solved = solve_source(task.source, f"corpus{spec['id']}.rapt", SolveOptions())
     t_solve = time.perf_counter() - t0
     rec: dict = {"kind": "solve", "time": t_solve, "n_lines": task.source.count("\n"),
-                 "n_compare": len(keys), "n_unique": len(task.unique), "n_expected_dof": len(task.expected_dof)}
+                 "n_compare": len(keys), "n_unique": len(task.unique), "n_expected_dof": len(task.expected_dof),
+                 "n_instances": len(task.true_poses)}
     sol = solved.solution
     if solved.diagnostics.has_errors or sol is None:
         rec["status"] = "rejected"
@@ -324,6 +330,16 @@ def _fam(r: dict) -> str:
     return r["family"] + ("+act" if r["with_actions"] else "")
 
 
+def _compared(recs: list[dict]) -> str:
+    rs = [r for r in recs if "n_instances" in r]
+    inst = sum(r["n_instances"] for r in rs)
+    comp = sum(r["n_compare"] for r in rs)
+    uniq = sum(r["n_unique"] for r in rs)
+    dof = sum(r["n_expected_dof"] for r in rs)
+    return (f"instances (body, situation) of the solved or rejected programs: {inst}; compared with the built "
+            f"pose: {comp} (task.unique: {uniq}); with a known expected_dof: {dof}")
+
+
 def summary(recs: list[dict], args, total_wall: float) -> str:  # type: ignore[no-untyped-def]
     lines = [f"bench_corpus: {len(recs)} programs, timeout {args.timeout:g} s per program "
              f"(and as much again for the branch search), jobs {args.jobs}, total wall {total_wall:.0f} s",
@@ -331,7 +347,7 @@ def summary(recs: list[dict], args, total_wall: float) -> str:  # type: ignore[n
              "uniq = task.unique at true pose in branch 0; rel = every relation holds on branch 0 "
              f"(tol {args.rel_tol:g}); dof = every known expected_dof agrees; br>1 = programs with more than "
              "one branch; times are solve_source wall time in the child",
-             "", "per family / size:"]
+             _compared(recs), "", "per family / size:"]
     lines += _table(recs, lambda r: (_fam(r), r["n"]))
     lines += ["", "per family / kinds:"]
     lines += _table(recs, lambda r: (_fam(r), r["kinds"]))
