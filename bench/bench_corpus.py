@@ -302,7 +302,7 @@ def _table(recs: list[dict], key) -> list[str]:  # type: ignore[no-untyped-def]
     for r in recs:
         groups.setdefault(key(r), []).append(r)
     hdr = (f"{'group':<24}{'progs':>6}{'ok':>5}{'rej':>5}{'t/o':>5}{'crash':>6}"
-           f"{'built':>8}{'uniq':>7}{'rel':>7}{'dof':>7}{'br>1':>6}{'med s':>8}{'max s':>8}")
+           f"{'built':>9}{'uniq':>9}{'rel':>9}{'dof':>9}{'br>1':>6}{'med s':>8}{'max s':>8}")
     out = [hdr, "-" * len(hdr)]
 
     def frac(rs: list[dict], field: str) -> str:
@@ -316,8 +316,8 @@ def _table(recs: list[dict], key) -> list[str]:  # type: ignore[no-untyped-def]
         mx = max(times) if times else float("nan")
         br = sum(1 for r in rs if (r.get("branches") or 0) > 1)
         return (f"{name:<24}{len(rs):>6}{st.count('ok'):>5}{st.count('rejected'):>5}{st.count('timeout'):>5}"
-                f"{st.count('crashed'):>6}{frac(rs, 'built'):>8}{frac(rs, 'unique_b0'):>7}"
-                f"{frac(rs, 'relations_hold'):>7}{frac(rs, 'dof_agree'):>7}{br:>6}{med:>8.2f}{mx:>8.2f}")
+                f"{st.count('crashed'):>6}{frac(rs, 'built'):>9}{frac(rs, 'unique_b0'):>9}"
+                f"{frac(rs, 'relations_hold'):>9}{frac(rs, 'dof_agree'):>9}{br:>6}{med:>8.2f}{mx:>8.2f}")
 
     for k in sorted(groups, key=lambda k: tuple((0, x) if isinstance(x, int) else (1, str(x)) for x in k)):
         out.append(row(" ".join(str(x) for x in k), groups[k]))
@@ -398,7 +398,9 @@ def main() -> None:
     ap.add_argument("--no-large", action="store_true", help="leave out the 50/100-body loop programs")
     ap.add_argument("--rel-tol", type=float, default=1e-9, help="oracle tolerance, mm / rad (default 1e-9)")
     ap.add_argument("--out", default=str(OUT / "corpus"), help="output stem (default bench/out/corpus)")
+    ap.add_argument("--ids", help="only these programs of the corpus (comma-separated ids, as --list prints)")
     ap.add_argument("--list", action="store_true", help="print the corpus and stop")
+    ap.add_argument("--report", metavar="JSON", help="print the tables of a corpus.json again and stop")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.worker:
@@ -408,7 +410,16 @@ def main() -> None:
             traceback.print_exc()
             sys.exit(3)
         return
+    if args.report:
+        data = json.loads(Path(args.report).read_text())
+        for k in ("timeout", "jobs", "rel_tol"):
+            setattr(args, k, data[k])
+        print(summary(data["programs"], args, data["total_wall"]), end="")
+        return
     specs = corpus(args.quick, large=not args.no_large)
+    if args.ids:
+        want = {int(x) for x in args.ids.split(",") if x}
+        specs = [s for s in specs if s["id"] in want]
     if args.only:
         specs = [s for s in specs if s["family"] == args.only]
     if args.list:
