@@ -238,3 +238,20 @@ def test_every_record_of_rapt_has_what_dataclass_would_give_it() -> None:
         if init is not None and getattr(getattr(init, "__code__", None), "co_filename", "") == "<string>":
             names = [p.name for p in inspect.signature(init).parameters.values()][1:]
             assert names == [f.name for f in dataclasses.fields(cls) if f.init], cls
+
+
+def test_a_hash_written_in_the_class_is_kept_as_dataclass_keeps_it() -> None:
+    def make(deco: Any, hash_none: bool) -> type:
+        ns: dict[str, Any] = {"__annotations__": {"a": "int"}}
+        if hash_none:
+            ns["__hash__"] = None          # written, without __eq__: explicit
+        else:
+            ns["__hash__"] = lambda self: 7
+        return deco(type("H", (), ns))
+
+    for hash_none in (True, False):
+        plain = make(dataclasses.dataclass(frozen=True), hash_none)
+        fast = make(record(frozen=True), hash_none)
+        assert (plain.__hash__ is None) == (fast.__hash__ is None) == hash_none
+        if not hash_none:
+            assert hash(plain(1)) == hash(fast(1)) == 7

@@ -68,7 +68,9 @@ def record(cls: T | None = None, /, *, repr: bool = True, eq: bool = True, froze
 
 def _build(cls: T, init: bool, repr_: bool, eq: bool, frozen: bool, unsafe_hash: bool, slots: bool) -> T:
     own = cls.__dict__
-    explicit_hash = "__hash__" in own and own["__hash__"] is not None
+    # as dataclass reads it: a __hash__ written in the class (None only if no __eq__ is,
+    # which makes Python's own None)
+    explicit_hash = "__hash__" in own and not (own["__hash__"] is None and "__eq__" in own)
     for base in cls.__mro__[1:]:
         params = base.__dict__.get("__dataclass_params__")
         if params is not None and params.frozen != frozen:
