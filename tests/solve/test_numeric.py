@@ -262,6 +262,24 @@ def test_exp_fast_equals_exp():
     np.testing.assert_array_equal(T[3], [0.0, 0.0, 0.0, 1.0])
 
 
+def test_exp_fast_batch_equals_exp_fast_bit_for_bit():
+    rng = np.random.default_rng(12)
+    for scale in (0.0, 1e-9, 1e-7, 1e-6, 1e-3, 1.0, 3.0, 40.0):
+        X = rng.normal(0.0, 1.0, (200, 6)) * np.r_[np.full(3, 100.0), np.full(3, scale)]
+        np.testing.assert_array_equal(tf.exp_fast_batch(X), np.array([tf.exp_fast(x) for x in X]))
+    assert tf.exp_fast_batch(np.zeros((0, 6))).shape == (0, 4, 4)
+
+
+@pytest.mark.parametrize("n", [1, 6, 68])
+def test_system_move_equals_move_plain_bit_for_bit(n):
+    system, roots = _task_system(n)
+    rng = np.random.default_rng(n)
+    for scale in (1e-8, 1e-3, 0.5):
+        dx = rng.normal(0.0, scale, system.ncols)
+        for a, b in zip(system.move(roots, dx), system.move_plain(roots, dx)):
+            np.testing.assert_array_equal(a, b)
+
+
 def test_solve_options_are_frozen_and_checked():
     import dataclasses
 

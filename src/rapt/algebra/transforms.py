@@ -155,6 +155,49 @@ def exp_fast(xi: np.ndarray) -> np.ndarray:
         0.0, 0.0, 0.0, 1.0), _FLOAT, 16).reshape(4, 4)
 
 
+def exp_fast_batch(X: np.ndarray) -> np.ndarray:
+    """:func:`exp_fast` of every row of ``X`` (n, 6) at once: (n, 4, 4), equal to it bit for
+    bit (tested), so a solve moves its poses exactly as one call per pose would. The
+    products are numpy's stacked matmuls (the same kernel as exp_fast's 3 x 3 ones), the
+    coefficients a, b, c the same math-module floats.
+
+    >>> X = np.array([[1.0, 2.0, 3.0, 0.1, -0.2, 0.3], [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]])
+    >>> bool(np.array_equal(exp_fast_batch(X)[0], exp_fast(X[0])))
+    True
+    """
+    n = X.shape[0]
+    v = X[:, :3]
+    w0, w1, w2 = X[:, 3], X[:, 4], X[:, 5]
+    W = np.zeros((n, 3, 3))
+    W[:, 0, 1] = -w2
+    W[:, 0, 2] = w1
+    W[:, 1, 0] = w2
+    W[:, 1, 2] = -w0
+    W[:, 2, 0] = -w1
+    W[:, 2, 1] = w0
+    W2 = W @ W
+    x = (W @ v[:, :, None])[:, :, 0]
+    y = (W2 @ v[:, :, None])[:, :, 0]
+    t2 = w0 * w0 + w1 * w1 + w2 * w2
+    abc = np.empty((n, 3))
+    for i, s in enumerate(t2.tolist()):
+        if s < 1e-12:
+            abc[i] = (1.0 - s / 6.0, 0.5 - s / 24.0, 1.0 / 6.0 - s / 120.0)
+        else:
+            t = math.sqrt(s)
+            st = math.sin(t)
+            abc[i] = (st / t, (1.0 - math.cos(t)) / s, (t - st) / (s * t))
+    a, b, c = abc[:, 0, None, None], abc[:, 1, None, None], abc[:, 2, None, None]
+    out = np.zeros((n, 4, 4))
+    out[:, :3, :3] = a * W + b * W2
+    out[:, 0, 0] += 1.0
+    out[:, 1, 1] += 1.0
+    out[:, 2, 2] += 1.0
+    out[:, :3, 3] = v + b[:, :, 0] * x + c[:, :, 0] * y
+    out[:, 3, 3] = 1.0
+    return out
+
+
 def rotation_log(R: np.ndarray) -> np.ndarray:
     """The rotation vector w (|w| in [0, pi]) with exp([w]x) = R."""
     vee = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])

@@ -18,7 +18,7 @@ from typing import TypeAlias
 import numpy as np
 import scipy.sparse as sp
 
-from rapt.algebra.transforms import exp_fast
+from rapt.algebra.transforms import exp_fast, exp_fast_batch
 from rapt.solve.check import Key
 from rapt.solve.jacobians import Linear
 from rapt.solve.numeric.batched import Batches
@@ -120,7 +120,16 @@ class System:
         return self._batches.residual(self.stacked(roots)) * self.rowscale
 
     def move(self, roots: Sequence[np.ndarray], dx: np.ndarray) -> list[np.ndarray]:
-        """The roots after the step dx (shape (ncols,), scaled coordinates)."""
+        """The roots after the step dx (shape (ncols,), scaled coordinates): every root's
+        exponential and product at once, equal bit for bit to `move_plain` (tested)."""
+        if not roots:
+            return []
+        X = dx.reshape(-1, 6) * self._colscale
+        moved = exp_fast_batch(X) @ np.array(roots).reshape(-1, 4, 4)
+        return list(moved)
+
+    def move_plain(self, roots: Sequence[np.ndarray], dx: np.ndarray) -> list[np.ndarray]:
+        """The reference of `move`: one exponential and product per root."""
         colscale = self._colscale
         return [exp_fast(dx[6 * i:6 * i + 6] * colscale) @ P for i, P in enumerate(roots)]
 
