@@ -278,6 +278,11 @@ def test_system_move_equals_move_plain_bit_for_bit(n):
         dx = rng.normal(0.0, scale, system.ncols)
         for a, b in zip(system.move(roots, dx), system.move_plain(roots, dx)):
             np.testing.assert_array_equal(a, b)
+    # the batched path itself, whatever the size
+    dx = rng.normal(0.0, 0.1, system.ncols)
+    batched = tf.exp_fast_batch(dx.reshape(-1, 6) * np.r_[np.full(3, system.L), np.ones(3)]) @ np.array(roots)
+    for a, b in zip(batched, system.move_plain(roots, dx)):
+        np.testing.assert_array_equal(a, b)
 
 
 def test_solve_options_are_frozen_and_checked():

@@ -24,6 +24,7 @@ from rapt.solve.jacobians import Linear
 from rapt.solve.numeric.batched import Batches
 from rapt.solve.numeric.tolerances import DENSE_MAX
 
+MOVE_BATCHED = 6          # roots from which `System.move` exponentiates them all at once
 Matrix: TypeAlias = "np.ndarray | sp.csr_matrix"
 # how an instance follows its root: (the root's column, instance2root; None if it is the root)
 Follow: TypeAlias = "tuple[int, np.ndarray | None]"
@@ -121,9 +122,10 @@ class System:
 
     def move(self, roots: Sequence[np.ndarray], dx: np.ndarray) -> list[np.ndarray]:
         """The roots after the step dx (shape (ncols,), scaled coordinates): every root's
-        exponential and product at once, equal bit for bit to `move_plain` (tested)."""
-        if not roots:
-            return []
+        exponential and product at once, equal bit for bit to `move_plain` (tested);
+        below `MOVE_BATCHED` roots, where numpy's overhead outweighs the loop, by it."""
+        if len(roots) < MOVE_BATCHED:
+            return self.move_plain(roots, dx)
         X = dx.reshape(-1, 6) * self._colscale
         moved = exp_fast_batch(X) @ np.array(roots).reshape(-1, 4, 4)
         return list(moved)
