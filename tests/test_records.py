@@ -42,27 +42,27 @@ def _pair(make: Any, **params: bool) -> tuple[type, type]:
 _MADE: list[str] = []
 
 
+def _part(deco: Any, doc: str | None) -> type:
+    """The test class, with the docstring `doc` or none, decorated by `deco`."""
+    ns: dict[str, Any] = {
+        "__annotations__": {"name": "str", "size": "float", "tags": "list[str]", "note": "str", "cached": "int"},
+        "size": 1.5,
+        "tags": dataclasses.field(default_factory=list, hash=False),
+        "note": dataclasses.field(default="", repr=False, compare=False),
+        "cached": dataclasses.field(default=0, init=False, repr=False, compare=False),
+        "__module__": __name__,
+    }
+    if doc is not None:
+        ns["__doc__"] = doc
+    return deco(type("Part", (), ns))  # type: ignore[no-any-return]
+
+
 def _body(deco: Any) -> type:
-    @deco
-    class Part:
-        """A part."""
-        name: str
-        size: float = 1.5
-        tags: list[str] = dataclasses.field(default_factory=list, hash=False)
-        note: str = dataclasses.field(default="", repr=False, compare=False)
-        cached: int = dataclasses.field(default=0, init=False, repr=False, compare=False)
-    return Part
+    return _part(deco, "A part.")
 
 
 def _bare(deco: Any) -> type:
-    @deco
-    class Part:
-        name: str
-        size: float = 1.5
-        tags: list[str] = dataclasses.field(default_factory=list, hash=False)
-        note: str = dataclasses.field(default="", repr=False, compare=False)
-        cached: int = dataclasses.field(default=0, init=False, repr=False, compare=False)
-    return Part
+    return _part(deco, None)
 
 
 def _instances(cls: type, init: bool) -> tuple[Any, Any, Any]:
