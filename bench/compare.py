@@ -3,7 +3,8 @@
     python bench/compare.py --before /path/to/old/.venv/bin/python [--after .venv/bin/python] \
         --sizes 1000,100000 --workloads stack-free,stack-locked,tree,grid --repeat 5
 
-For each workload and N it runs, alternately (before, after, before, after, ...), the API
+For each workload and N it runs, in pairs (before, after, then after, before, ...: the order
+alternates, as the second of two back-to-back processes runs a few per cent slower here), the API
 worker (bench/rapt_api_worker.py: `solve_source` in a fresh process of that interpreter,
 its timing dict) and `rapt solve FILE --format json` as a whole process. Each pair is run
 back to back, so a drift of the machine's speed touches both alike; the table gives each
@@ -70,8 +71,11 @@ def main(argv: list[str] | None = None) -> int:
             with open(path, "w") as fh:
                 fh.write(w.source())
             cell: dict = {"workload": name, "n": n, "before": [], "after": [], "cli_before": [], "cli_after": []}
-            for _ in range(a.repeat):
-                for side, py in (("before", a.before), ("after", a.after)):
+            for i in range(a.repeat):
+                # the pair's order alternates: on this machine the second of two back-to-back
+                # processes runs a few per cent slower, so a fixed order would favour one side
+                order = (("before", a.before), ("after", a.after))
+                for side, py in (order if i % 2 == 0 else order[::-1]):
                     cell[side].append(_api(py, name, n, a.timeout))
                     if not a.no_cli:
                         cell[f"cli_{side}"].append(_cli(py, path, a.timeout))
