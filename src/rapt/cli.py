@@ -6,6 +6,7 @@ Exit status: 0 clean/solved, 1 errors in the input, 2 usage or internal failure.
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import sys
 import warnings
@@ -218,6 +219,10 @@ def entry() -> None:
     RuntimeWarnings (an overflow while a hostile number is checked) are not the user's
     to read: every problem the user must hear of is a diagnostic."""
     warnings.filterwarnings("ignore", category=RuntimeWarning)
+    # no cyclic collection at all: the stages turn it off while they run, but turned on
+    # again at the end, its first pass walks the whole result (1.2 s at 100000 bodies),
+    # which os._exit below then drops unread
+    gc.disable()
     code = main()
     try:
         sys.stdout.flush()
