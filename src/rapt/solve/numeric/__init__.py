@@ -14,7 +14,9 @@ One module per concept, in the order they run:
     system     a group's least-squares system (`System`): residual and Jacobian, dense or sparse
     levenberg  the solver loop (`levenberg_marquardt` -> `Fit`)
     starts     other starting poses (`other_starts`) and `multistart`
+    biconnected the blocks of a group's graph (biconnected components), in order from the ground
     buildup    the incremental build-up for a seed far from any solution (`build_up`)
+    decomposition a start solved block by block (`decomposed_start`)
     branches   the discrete solutions of a group (`solve_group`), their order and combinations
     nullspace  the freedom left: null space of the Jacobian (`null_basis`), per-root share
                (`root_freedom`)

@@ -1,6 +1,7 @@
 """Branches: the discrete solutions of a group, found by multistart, deduplicated, ordered.
 
-A group is first fitted from its seed (and, failing that, from the build-up). A group
+A group is first fitted from its seed; failing that, block by block from the ground
+(`decomposition`), then from the build-up of the whole group. A group
 with freedom left has a continuum of solutions: one member is the answer. A group with
 none left (isolated) is restarted from `other_starts` to find its other discrete
 solutions; two are one when every instance is within `SAME_BRANCH`. Branches are ordered
@@ -21,7 +22,9 @@ import numpy as np
 from rapt.algebra import transforms as tf
 from rapt.records import record
 from rapt.solve.check import Key
+from rapt.solve.numeric.biconnected import blocks_of
 from rapt.solve.numeric.buildup import build_up
+from rapt.solve.numeric.decomposition import decomposed_start
 from rapt.solve.numeric.enumerate import Enumeration
 from rapt.solve.numeric.grouping import Group
 from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
@@ -33,8 +36,8 @@ from rapt.solve.options import SolveOptions
 LARGE_GROUP = 10          # above this many roots, the first fit is short (`seed_fit_large`)
 WIDE_GROUP = 30           # above this many roots, at most WIDE_GROUP_STARTS further starts
 WIDE_GROUP_STARTS = 3
-MAX_COMBINATIONS = 4096
-BUILD_UPS = 3             # build-ups tried (each on fresh random starts) before a group is given up   # combinations of branches enumerated before the nearest are kept
+MAX_COMBINATIONS = 4096   # combinations of branches enumerated before the nearest are kept
+BUILD_UPS = 3             # build-ups tried (each on fresh random starts) before a group is given up
 
 
 @record
@@ -75,6 +78,13 @@ def solve_group(group: Group, options: SolveOptions, rng: np.random.Generator) -
     starts = options.starts
     first_cap = caps.seed_fit if len(group.roots) <= LARGE_GROUP else caps.seed_fit_large
     fit = levenberg_marquardt(sysm, list(group.seeds), max_iter=first_cap)
+    if not fit.ok and len(group.roots) > 1 and len(blocks_of(sysm)) > 1:
+        # block by block from the ground (rapt.solve.numeric.decomposition); a group of
+        # one block is built up whole below
+        start, _ = decomposed_start(sysm, group.seeds, rng, starts, caps)
+        f = levenberg_marquardt(sysm, start, max_iter=caps.build_up)
+        if f.error < fit.error:
+            fit = f
     for _ in range(BUILD_UPS):
         if fit.ok:
             break

@@ -11,8 +11,11 @@ joint fit. The poses reached are a start for the whole group, not yet a solution
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
+from rapt.solve.numeric.biconnected import blocks_of
 from rapt.solve.numeric.grouping import Group
 from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
 from rapt.solve.numeric.starts import other_starts
@@ -20,13 +23,19 @@ from rapt.solve.numeric.system import System
 from rapt.solve.options import IterationCaps
 
 CANDIDATES = 4     # the new root's best poses tried in the joint fit
-TURNS = 6          # other starts per placed root when the joint fit fails
+TURNS = 6          # other starts per placed root when the joint fit fails (at least)
+MAX_TURNS = 30     # (at most)
 
 
 def build_up(group: Group, rng: np.random.Generator, starts: int, caps: IterationCaps) -> list[np.ndarray]:
     """root2world of every root of `group`, placed one by one (see the module)."""
-    sysm = group.system
-    n = len(group.roots)
+    return build_up_system(group.system, group.seeds, rng, starts, caps)
+
+
+def build_up_system(sysm: System, seeds: Sequence[np.ndarray], rng: np.random.Generator, starts: int,
+                    caps: IterationCaps) -> list[np.ndarray]:
+    """root2world of every root of `sysm`, placed one by one from `seeds` (see the module)."""
+    n = sysm.nroots
     roots_of: list[frozenset[int]] = []
     touches: dict[int, list[int]] = {i: [] for i in range(n)}
     anchored: set[int] = set()
@@ -38,7 +47,7 @@ def build_up(group: Group, rng: np.random.Generator, starts: int, caps: Iteratio
         if len(cs) < len(set(lin.keys)) or lin.term.relation is not None and len(lin.keys) == 1:
             anchored.update(cs)           # tied to a settled body, or to the world
     placed: set[int] = set()
-    current = list(group.seeds)
+    current = list(seeds)
     neighbours = {c: {d for j in touches[c] for d in roots_of[j] if d != c} for c in range(n)}
 
     def statements_within(ids: set[int]) -> list[int]:
@@ -71,11 +80,21 @@ def build_up(group: Group, rng: np.random.Generator, starts: int, caps: Iteratio
 
 def _close_loop(sysm: System, current: list[np.ndarray], placed: set[int], c: int,
                 cands: list[Fit], statements: list[int], rng: np.random.Generator, caps: IterationCaps) -> None:
-    """Fit every placed root together after root c closed a loop (see the module);
-    `current` is updated in place with the best poses found."""
-    ids = sorted(placed)
+    """Fit the placed roots of the loop root c closed together (see the module): the roots
+    of c's block in the graph of what is placed, its anchor held; what hangs from them
+    follows rigidly. `current` is updated in place with the best poses found."""
+    order = sorted(placed)
+    within = sysm.restricted(order, [sysm.lins[j] for j in statements], current)
+    blocks = blocks_of(within)
+    k = next((i for i, b in enumerate(blocks) if order.index(c) in b.roots), None)
+    if k is None:
+        # c is the vertex the blocks of an ungrounded graph hang from: every placed root moves
+        ids, lins = order, within.lins
+        blocks, k = [], -1
+    else:
+        ids, lins = [order[i] for i in blocks[k].roots], [within.lins[j] for j in blocks[k].statements]
     at = ids.index(c)
-    joint = sysm.restricted(ids, [sysm.lins[j] for j in statements], current)
+    joint = sysm.restricted(ids, lins, current)
     base = [current[i] for i in ids]
     best: Fit | None = None
     for f in cands[:CANDIDATES]:
@@ -89,8 +108,11 @@ def _close_loop(sysm: System, current: list[np.ndarray], placed: set[int], c: in
     assert best is not None
     if not best.ok:
         # the roots of the violated statements first, then the others
-        for i in range(len(ids)):
-            for st in other_starts([best.roots[i]], sysm.L, TURNS, rng):
+        violated = _violated_roots(joint, best, ids)
+        # as many tries as the whole of what is placed would have had, over fewer roots
+        turns = min(MAX_TURNS, max(TURNS, TURNS * len(placed) // len(ids)))
+        for i in sorted(range(len(ids)), key=lambda i: (ids[i] not in violated, i)):
+            for st in other_starts([best.roots[i]], sysm.L, turns, rng):
                 trial = list(best.roots)
                 trial[i] = st[0]
                 fj = levenberg_marquardt(joint, trial, max_iter=caps.neighbourhood)
@@ -100,10 +122,17 @@ def _close_loop(sysm: System, current: list[np.ndarray], placed: set[int], c: in
                     break
             if best.ok:
                 break
+    # the block's roots moved; the blocks hanging from them follow (in order: anchors first)
+    motion = {order.index(i): P @ np.linalg.inv(current[i]) for i, P in zip(ids, best.roots) if i != c}
     for i, P in zip(ids, best.roots):
         current[i] = P
-
-
+    for b in blocks[k + 1:]:
+        carry = motion.get(b.anchor)
+        if carry is None:
+            continue
+        for col in b.roots:
+            motion[col] = carry
+            current[order[col]] = carry @ current[order[col]]
 def _violated_roots(joint: System, fit: Fit, ids: list[int]) -> set[int]:
     """The roots (of `ids`) that the statements violated at `fit` move."""
     out: set[int] = set()
