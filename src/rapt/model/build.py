@@ -352,7 +352,8 @@ class ModelBuilder:
     def statement(self, s: A.Statement | A.RelationLine) -> None:
         """A relation, action or SITU, in source order, all its bodies known or never to be."""
         if isinstance(s, (A.RelationStmt, A.RelationLine)):
-            self.first_relation = self.first_relation or s.span
+            if self.first_relation is None:
+                self.first_relation = s.span
             r = self.relation(s, self.situation)
             if r is not None:
                 self.model.relations.append(r)
@@ -426,8 +427,9 @@ class ModelBuilder:
             assert fa.radius is not None and fb.radius is not None
             if not (fa.radius > 0 and fb.radius > 0):  # bad-radius, reported at the feature
                 bad = True
-            elif abs(fa.radius - fb.radius) > max(_RADIUS_TOL * max(1.0, abs(fa.radius), abs(fb.radius)),
-                                                  self.model.tolerance.length if self.model.tolerance else 0.0):
+            elif fa.radius != fb.radius and abs(fa.radius - fb.radius) > max(
+                    _RADIUS_TOL * max(1.0, abs(fa.radius), abs(fb.radius)),
+                    self.model.tolerance.length if self.model.tolerance else 0.0):
                 # radii that differ by less than TOLER/'s length are equal
                 self.diags.error(msg.RADIUS_MISMATCH, s.span, f1=f"{fa.name} OF {fa.body}",
                                  r1=A.format_number(fa.radius), f2=f"{fb.name} OF {fb.body}",

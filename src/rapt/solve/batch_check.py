@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from array import array
+from typing import Any
 
 import numpy as np
 
@@ -53,8 +54,9 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
     # peak). Not by joining their bytes, though faster: numpy keeps buffer information on
     # every array exported, 72 B a pose for the rest of its life.
     groups: dict[int, _Group] = {}
-    # (kind, feature kind a, feature kind b) -> (variant's group, swapped)
-    chosen: dict[tuple[object, ...], tuple[_Group, bool]] = {}
+    # (kind, feature kind a, feature kind b) -> the variant's group (its appenders bound
+    # once: this loop runs once per relation), and whether the statement is swapped to it
+    chosen: dict[tuple[object, ...], tuple[_Group, bool, Any, Any, Any, Any]] = {}
     features = {name: body.features for name, body in model.bodies.items()}
     frames: list[np.ndarray] = [_EYE]
     frame_row: dict[int, int] = {id(_EYE): 0}
@@ -79,8 +81,9 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
             g = groups.get(id(variant))
             if g is None:
                 g = groups[id(variant)] = _Group(variant)
-            hit = chosen[vkey] = (g, variant.swapped(fa.kind, fb.kind))
-        g, swapped = hit
+            hit = chosen[vkey] = (g, variant.swapped(fa.kind, fb.kind), g.rows.extend, g.Pa.append, g.Pb.append,
+                                  None if g.params is None else g.params.append)
+        g, swapped, add_rows, add_a, add_b, add_params = hit
         if swapped:
             fa, fb, ra, rb = fb, fa, rb, ra
         A, B = fa.feature2body, fb.feature2body
@@ -92,11 +95,11 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
         if jb is None:
             jb = frame_row[id(B)] = len(frames)
             frames.append(B)
-        g.rows.extend((i, ja, jb))
-        g.Pa.append(poses[(ra.body, s)])
-        g.Pb.append(poses[(rb.body, s)])
-        if g.params is not None:
-            g.params.append(g.variant.params(fa, fb, r.offset))
+        add_rows((i, ja, jb))
+        add_a(poses[(ra.body, s)])
+        add_b(poses[(rb.body, s)])
+        if add_params is not None:
+            add_params(g.variant.params(fa, fb, r.offset))
     F_all = _stacked(frames)
     for g in (body_fix, *groups.values()):
         table = np.frombuffer(g.rows, dtype=np.int64).reshape(-1, 3)  # the rows as they are, no copy

@@ -54,6 +54,8 @@ Probe = Callable[[Model], tuple[float, tuple[int, ...]]]
 
 
 def uses_unknown_amounts(model: Model) -> bool:
+    if not model.amounts:
+        return False      # nothing to use (a scan of every statement saved)
     return any(r.offset_use is not None for r in model.relations) or any(a.use is not None for a in model.actions)
 
 

@@ -50,17 +50,20 @@ class Placement:
 
 
 # the slots' own setters, in field order: they bypass the frozen __setattr__ as the generated
-# __init__ does, and a field added to the class is one more setter (and a missing argument
-# fails: zip below would not, so the count is checked once here)
-_SETTERS = tuple(Placement.__dict__[f.name].__set__ for f in fields(Placement))
+# __init__ does; a field added to the class makes this unpacking fail at import, so
+# `_placement` cannot leave it unset
+_set_body, _set_situation, _set_pose, _set_freedom, _set_method = (
+    Placement.__dict__[f.name].__set__ for f in fields(Placement))
 
 
-def _placement(*values: object) -> Placement:
-    """Placement(*values) without the frozen __init__'s per-field object.__setattr__."""
-    assert len(values) == len(_SETTERS)
+def _placement(body: str, situation: int, pose: np.ndarray, freedom: Freedom, method: Method) -> Placement:
+    """Placement(...) without the frozen __init__'s per-field object.__setattr__."""
     p = object.__new__(Placement)
-    for put, v in zip(_SETTERS, values):
-        put(p, v)
+    _set_body(p, body)
+    _set_situation(p, situation)
+    _set_pose(p, pose)
+    _set_freedom(p, freedom)
+    _set_method(p, method)
     return p
 
 
