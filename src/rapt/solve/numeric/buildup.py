@@ -2,10 +2,13 @@
 
 The roots are placed one at a time, outward from the settled bodies: each new root first
 against the statements that tie it to what is placed (a fit of its own six coordinates,
-then its other starts). When a loop closes that the new root alone cannot satisfy, every
-placed root is fitted together from where it is (warm: the statements among them held a
-moment ago, so only the new loop is off), from the new root's best few poses; failing
-that, each placed root of the loop in turn is turned to its other starts (a half turn
+then its other starts). When a loop closes that the new root alone cannot satisfy, the
+roots of the loop are fitted together from where they are (warm: the statements among
+them held a moment ago, so only the new loop is off), from the new root's best few poses.
+The loop is the new root's block in the graph of what is placed
+(`rapt.solve.numeric.biconnected`): its anchor is held, and what hangs from its roots is
+carried rigidly, so no other statement breaks. Failing that, each root of the block in
+turn, those of the violated statements first, is turned to its other starts (a half turn
 about its axes first: the wrong side of a contact is the usual local minimum) before the
 joint fit. The poses reached are a start for the whole group, not yet a solution.
 """
@@ -133,6 +136,8 @@ def _close_loop(sysm: System, current: list[np.ndarray], placed: set[int], c: in
         for col in b.roots:
             motion[col] = carry
             current[order[col]] = carry @ current[order[col]]
+
+
 def _violated_roots(joint: System, fit: Fit, ids: list[int]) -> set[int]:
     """The roots (of `ids`) that the statements violated at `fit` move."""
     out: set[int] = set()
