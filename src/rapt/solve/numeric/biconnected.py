@@ -12,6 +12,7 @@ Vertices are root columns (0 .. n - 1) and `GROUND` (-1).
 """
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Sequence
 
 from rapt.records import record
@@ -110,10 +111,10 @@ def blocks_of(system: System) -> list[Block]:
     # breadth first over the block-cut tree
     anchor_of: dict[int, int] = {}
     solved = {first}
-    queue = [first]
+    queue = deque([first])
     order: list[int] = []
     while queue:
-        v = queue.pop(0)
+        v = queue.popleft()
         for i in member.get(v, ()):
             if i in anchor_of:
                 continue
@@ -136,10 +137,10 @@ def blocks_of(system: System) -> list[Block]:
     for j, vs in enumerate(ties):
         # the one block holding every vertex of the statement (a statement within one root
         # goes where that root is solved)
-        inside = [i for i in member[min(vs)] if vs <= comps[i]]
-        if len(vs) == 1 and min(vs) in solved_in:
-            statements[solved_in[min(vs)]].append(j)
+        v = min(vs)
+        if len(vs) == 1 and v in solved_in:
+            statements[solved_in[v]].append(j)
         else:
-            statements[inside[0]].append(j)
+            statements[next(i for i in member[v] if vs <= comps[i])].append(j)
     return [Block(anchor_of[i], tuple(sorted(w for w in comps[i] if solved_in.get(w) == i)), tuple(statements[i]))
             for i in order]

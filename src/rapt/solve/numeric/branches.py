@@ -78,10 +78,11 @@ def solve_group(group: Group, options: SolveOptions, rng: np.random.Generator) -
     starts = options.starts
     first_cap = caps.seed_fit if len(group.roots) <= LARGE_GROUP else caps.seed_fit_large
     fit = levenberg_marquardt(sysm, list(group.seeds), max_iter=first_cap)
-    if not fit.ok and len(group.roots) > 1 and len(blocks_of(sysm)) > 1:
+    blocks = blocks_of(sysm) if not fit.ok and len(group.roots) > 1 else []
+    if len(blocks) > 1:
         # block by block from the ground (rapt.solve.numeric.decomposition); a group of
         # one block is built up whole below
-        start, _ = decomposed_start(sysm, group.seeds, rng, starts, caps)
+        start, _ = decomposed_start(sysm, group.seeds, rng, starts, caps, blocks)
         f = levenberg_marquardt(sysm, start, max_iter=caps.build_up)
         if f.error < fit.error:
             fit = f

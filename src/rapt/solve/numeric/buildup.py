@@ -87,9 +87,10 @@ def _close_loop(sysm: System, current: list[np.ndarray], placed: set[int], c: in
     of c's block in the graph of what is placed, its anchor held; what hangs from them
     follows rigidly. `current` is updated in place with the best poses found."""
     order = sorted(placed)
+    col = {r: i for i, r in enumerate(order)}     # a placed root's column in `within`
     within = sysm.restricted(order, [sysm.lins[j] for j in statements], current)
     blocks = blocks_of(within)
-    k = next((i for i, b in enumerate(blocks) if order.index(c) in b.roots), None)
+    k = next((i for i, b in enumerate(blocks) if col[c] in b.roots), None)
     if k is None:
         # c is the vertex the blocks of an ungrounded graph hang from: every placed root moves
         ids, lins = order, within.lins
@@ -126,16 +127,16 @@ def _close_loop(sysm: System, current: list[np.ndarray], placed: set[int], c: in
             if best.ok:
                 break
     # the block's roots moved; the blocks hanging from them follow (in order: anchors first)
-    motion = {order.index(i): P @ np.linalg.inv(current[i]) for i, P in zip(ids, best.roots) if i != c}
+    motion = {col[i]: P @ np.linalg.inv(current[i]) for i, P in zip(ids, best.roots) if i != c}
     for i, P in zip(ids, best.roots):
         current[i] = P
     for b in blocks[k + 1:]:
         carry = motion.get(b.anchor)
         if carry is None:
             continue
-        for col in b.roots:
-            motion[col] = carry
-            current[order[col]] = carry @ current[order[col]]
+        for j in b.roots:
+            motion[j] = carry
+            current[order[j]] = carry @ current[order[j]]
 
 
 def _violated_roots(joint: System, fit: Fit, ids: list[int]) -> set[int]:

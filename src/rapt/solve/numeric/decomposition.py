@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from rapt.solve.numeric.biconnected import GROUND, blocks_of
+from rapt.solve.numeric.biconnected import GROUND, Block, blocks_of
 from rapt.solve.numeric.buildup import build_up_system
 from rapt.solve.numeric.levenberg import Fit, levenberg_marquardt
 from rapt.solve.numeric.starts import other_starts
@@ -25,14 +25,15 @@ from rapt.solve.options import IterationCaps
 
 
 def decomposed_start(system: System, seeds: Sequence[np.ndarray], rng: np.random.Generator, starts: int,
-                     caps: IterationCaps) -> tuple[list[np.ndarray], bool]:
-    """root2world of every root, solved block by block (see the module), and whether
-    every block was solved. Each block starts from its seeds carried rigidly with its
-    anchor (the symbolic seeds hold the statements among them), then from the build-up
-    and other starts of its own roots."""
+                     caps: IterationCaps, blocks: Sequence[Block] | None = None) -> tuple[list[np.ndarray], bool]:
+    """root2world of every root, solved block by block (see the module; `blocks`: the
+    system's `blocks_of`, when the caller has them), and whether every block was solved.
+    Each block starts from its seeds carried rigidly with its anchor (the symbolic seeds
+    hold the statements among them), then from the build-up and other starts of its own
+    roots."""
     current = list(seeds)
     every = True
-    for block in blocks_of(system):
+    for block in blocks_of(system) if blocks is None else blocks:
         if not block.roots:
             continue
         if block.anchor != GROUND:
