@@ -18,7 +18,7 @@ import pytest
 
 from rapt.algebra import subgroups as sg
 from rapt.algebra import transforms as tf
-from rapt.algebra._construct import fast_constructor, field_writer, fields_constructor
+from rapt.constructors import fast_constructor, field_writer, fields_constructor
 from rapt.algebra.compose import Composition, _composition, compose_cosets
 from rapt.algebra.cosets import Coset, _coset
 from rapt.algebra.intersect import Intersection, _intersection, intersect

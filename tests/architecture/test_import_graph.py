@@ -84,22 +84,24 @@ def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
 def test_the_package_import_graph_is_acyclic() -> None:
     graph = import_graph()
     assert {"syntax", "model", "network", "reduce", "solve", "algebra", "relations", "vocabulary",
-            "records"} <= set(graph)
+            "records", "constructors"} <= set(graph)
     cycle = _cycle(graph)
     assert cycle is None, "import cycle: " + " -> ".join(cycle or [])
 
 
 def test_the_layers_point_down() -> None:
-    """`record` (the dataclass decorator) and the closed vocabularies import nothing of rapt;
+    """`record` (the dataclass decorator), the trusted constructors and the closed
+    vocabularies import nothing of rapt;
     the diagnostics and the algebra import nothing of the language;
     the relation table stands on the algebra alone; the syntax knows no model; nothing imports
     the command line, and the pipeline is imported only from the top (the CLI, the view, the
     facade)."""
     graph = import_graph()
     assert graph["records"] == set()
+    assert graph["constructors"] == set()
     assert graph["vocabulary"] == set()
     assert graph["diagnostics"] <= {"records"}
-    assert graph["algebra"] <= {"records"}
+    assert graph["algebra"] <= {"records", "constructors"}
     assert graph["relations"] <= {"records", "vocabulary", "algebra"}
     assert graph["syntax"] <= {"records", "vocabulary", "relations", "diagnostics"}
     for unit, deps in graph.items():

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 
 from . import _structure
-from ._construct import fast_constructor
+from rapt.constructors import fast_constructor
 from .cosets import Coset, _coset
 from .subgroups import Subgroup
 from .tolerance import DEFAULT_TOL, Tolerance

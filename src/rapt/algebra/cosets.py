@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _vec as V
-from ._construct import fast_constructor
+from rapt.constructors import fast_constructor
 from .subgroups import Subgroup, join, split
 from .tolerance import DEFAULT_TOL, Tolerance
 from .transforms import ArrayLike, inverse, translation

@@ -20,7 +20,7 @@ from math import atan2, remainder, sqrt
 import numpy as np
 
 from . import _vec as V
-from ._construct import fast_constructor
+from rapt.constructors import fast_constructor
 from ._structure import decompose, intersect_subgroups, residual, rotation_group, sub_sum
 from ._vec import Mat, Vec
 from .cosets import Coset, _coset

@@ -22,7 +22,7 @@ from enum import Enum
 import numpy as np
 
 from . import _vec as V
-from ._construct import field_writer, fields_constructor
+from rapt.constructors import field_writer, fields_constructor
 from ._vec import Mat, Vec
 from .tolerance import DEFAULT_TOL, Tolerance
 from .transforms import ArrayLike, exp, translation

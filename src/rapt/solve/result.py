@@ -1,12 +1,13 @@
 """The result of solving: a placement per body instance, with freedom and provenance."""
 from __future__ import annotations
 
-from dataclasses import field, fields
+from dataclasses import field
 from enum import Enum
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from rapt.constructors import fast_constructor
 from rapt.records import record
 from rapt.solve.motions import Freedom
 
@@ -49,22 +50,9 @@ class Placement:
         return self.freedom.twists
 
 
-# the slots' own setters, in field order: they bypass the frozen __setattr__ as the generated
-# __init__ does; a field added to the class makes this unpacking fail at import, so
-# `_placement` cannot leave it unset
-_set_body, _set_situation, _set_pose, _set_freedom, _set_method = (
-    Placement.__dict__[f.name].__set__ for f in fields(Placement))
-
-
-def _placement(body: str, situation: int, pose: np.ndarray, freedom: Freedom, method: Method) -> Placement:
-    """Placement(...) without the frozen __init__'s per-field object.__setattr__."""
-    p = object.__new__(Placement)
-    _set_body(p, body)
-    _set_situation(p, situation)
-    _set_pose(p, pose)
-    _set_freedom(p, freedom)
-    _set_method(p, method)
-    return p
+# Placement(...) without the frozen __init__'s per-field object.__setattr__ (nor its
+# __post_init__: make_placement makes the pose read-only), generated from the fields
+_placement = fast_constructor(Placement)
 
 
 def make_placement(body: str, situation: int, pose: np.ndarray, freedom: Freedom, method: Method) -> Placement:

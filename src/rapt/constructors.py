@@ -1,8 +1,8 @@
-"""Trusted constructors for the algebra's frozen dataclasses, generated from their fields.
+"""Trusted constructors for frozen dataclasses (and records), generated from their fields.
 
 The algebra makes a coset, a subgroup or an intersection per step of the reducer's inner
-loop, where a frozen dataclass's own ``__init__`` (one ``object.__setattr__`` per field)
-costs more than the step's arithmetic. The constructors here store the fields directly
+loop, and the solver a Placement per body instance, where a frozen dataclass's own
+``__init__`` (one ``object.__setattr__`` per field) costs more than the step's arithmetic. The constructors here store the fields directly
 (through the slots' descriptors, or in one update of the instance's ``__dict__``), and are
 generated from ``dataclasses.fields(cls)`` when the module defining the class is imported:
 a field added to the class is a parameter of its fast constructor at once, so no caller
