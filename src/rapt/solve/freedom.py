@@ -22,6 +22,7 @@ import numpy as np
 from rapt.algebra import Coset, compose_cosets
 from rapt.algebra import relations as rel
 from rapt.algebra import transforms as tf
+from rapt.algebra.linear import null_space
 from rapt.algebra.tolerance import Tolerance
 from rapt.network.blocks import biconnected_blocks
 from rapt.network.graph import EYE, WORLD, Network
@@ -319,12 +320,7 @@ def _by_linearisation(net: Network, placed: Placed, part: set[int], scale: float
             r[:, c0:c0 + B.shape[1]] -= S @ B
         rows.append(r)
     J = np.vstack(rows) if rows else np.zeros((0, ncols))
-    if J.shape[0]:
-        _, s, vt = np.linalg.svd(J)
-        k = int(np.sum(s > _RANK_RTOL * max(1.0, s[0])))
-        null = vt[k:].T
-    else:
-        null = np.eye(ncols)
+    null = null_space(J, _RANK_RTOL)
     out: dict[int, Freedom] = {}
     for n in nodes:
         sub = null[col[n]:col[n] + 6, :].T

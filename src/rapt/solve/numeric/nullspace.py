@@ -6,10 +6,9 @@ restriction is the basis of its motions (world twists).
 """
 from __future__ import annotations
 
-from typing import cast
-
 import numpy as np
 
+from rapt.algebra.linear import null_space
 from rapt.solve.numeric.system import Matrix
 from rapt.solve.numeric.tolerances import BLOCK_TOL, RANK_RTOL
 
@@ -23,19 +22,7 @@ def null_basis(J: Matrix) -> np.ndarray:
     (3, 2)
     """
     Jd = J if isinstance(J, np.ndarray) else J.toarray()
-    n = Jd.shape[1]
-    if n == 0:
-        return np.zeros((0, 0))
-    if Jd.shape[0] == 0:
-        return np.eye(n)
-    if Jd.shape[0] > n:
-        # the SVD of the triangular factor: same singular values and right vectors, smaller
-        # (numpy's stubs type mode="r" as the full result; it returns the array alone)
-        Jd = cast(np.ndarray, np.linalg.qr(Jd, mode="r"))
-    _, s, vt = np.linalg.svd(Jd, full_matrices=True)
-    rank = int(np.sum(s > RANK_RTOL * max(1.0, float(s[0])))) if s.size else 0
-    basis: np.ndarray = vt[rank:].T
-    return basis
+    return null_space(Jd, RANK_RTOL)
 
 
 def root_freedom(N: np.ndarray, i: int, L: float) -> np.ndarray:
