@@ -40,7 +40,9 @@ class _Group:
         self.rows = array("q")                  # (relation index, row of Fa, row of Fb) triples
         self.Pa: list[np.ndarray] = []
         self.Pb: list[np.ndarray] = []
-        self.params: list[tuple[float, ...]] | None = [] if variant.param_names else None
+        # flat, a row of len(param_names) per relation (np.array over a list of tuples cost
+        # more than the statements' own parameter calls)
+        self.params: array[float] | None = array("d") if variant.param_names else None
 
 
 def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
@@ -56,7 +58,7 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
     groups: dict[int, _Group] = {}
     # (kind, feature kind a, feature kind b) -> the variant's group (its appenders bound
     # once: this loop runs once per relation), and whether the statement is swapped to it
-    chosen: dict[tuple[object, ...], tuple[_Group, bool, Any, Any, Any, Any]] = {}
+    chosen: dict[tuple[object, ...], tuple[_Group, bool, Any, Any, Any, Any, Any]] = {}
     features = {name: body.features for name, body in model.bodies.items()}
     frames: list[np.ndarray] = [_EYE]
     frame_row: dict[int, int] = {id(_EYE): 0}
@@ -82,8 +84,8 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
             if g is None:
                 g = groups[id(variant)] = _Group(variant)
             hit = chosen[vkey] = (g, variant.swapped(fa.kind, fb.kind), g.rows.extend, g.Pa.append, g.Pb.append,
-                                  None if g.params is None else g.params.append)
-        g, swapped, add_rows, add_a, add_b, add_params = hit
+                                  None if g.params is None else g.params.extend, variant.params)
+        g, swapped, add_rows, add_a, add_b, add_params, params_of = hit
         if swapped:
             fa, fb, ra, rb = fb, fa, rb, ra
         A, B = fa.feature2body, fb.feature2body
@@ -99,12 +101,12 @@ def _relation_sizes(model: Model, poses: Poses) -> np.ndarray:
         add_a(poses[(ra.body, s)])
         add_b(poses[(rb.body, s)])
         if add_params is not None:
-            add_params(g.variant.params(fa, fb, r.offset))
+            add_params(params_of(fa, fb, r.offset))
     F_all = _stacked(frames)
     for g in (body_fix, *groups.values()):
         table = np.frombuffer(g.rows, dtype=np.int64).reshape(-1, 3)  # the rows as they are, no copy
         k = len(g.variant.param_names)
-        params = np.array(g.params, dtype=float).reshape(-1, k) if g.params is not None else None
+        params = np.frombuffer(g.params, dtype=float).reshape(-1, k) if g.params is not None else None
         # in chunks: the gathered poses and frames of a whole group would set the peak
         # memory of the solve; each row is computed on its own, so chunks change nothing
         for start in range(0, table.shape[0], _CHUNK):

@@ -58,7 +58,7 @@ _placement = fast_constructor(Placement)
 def make_placement(body: str, situation: int, pose: np.ndarray, freedom: Freedom, method: Method) -> Placement:
     """A Placement whose pose is read-only from now on (it may be shared with another
     situation's placement: a body that stays put has one pose)."""
-    pose.flags.writeable = False
+    pose.setflags(write=False)   # the same as flags.writeable = False, half the cost (no flags object)
     return _placement(body, situation, pose, freedom, method)
 
 

@@ -97,7 +97,8 @@ def solve_symbolic(
     free = compute_freedoms(net, placed, tol, scale)
     poses = {key: instance_pose(placed, red, n) for key, n in net.node_of.items()}
     bad = batched_violations(model, poses, scale)
-    numeric_nodes = _residue(net, red, placed, free, bad) if bad or net.non_coset or _cycles_left(net) else set()
+    cycles = _cycles_left(net)   # a walk over the whole network: once
+    numeric_nodes = _residue(net, red, placed, free, bad) if bad or net.non_coset or cycles else set()
     residue = Residue(numeric_nodes, bad, [nc.relation for nc in net.non_coset])
 
     situations = []
@@ -129,7 +130,7 @@ def solve_symbolic(
             else:
                 bodies[name] = make_placement(name, k, poses[key], result_freedom(fr), Method.SYMBOLIC)
         situations.append(SituationResult(sit.index, sit.name, bodies))
-    solution = Solution(situations, branches_complete=not numeric_nodes and not _cycles_left(net))
+    solution = Solution(situations, branches_complete=not numeric_nodes and not cycles)
     non_coset_lines = {model.relations[i].span.line for i in residue.non_coset}
     relation_at = {r.span.line: i for i, r in enumerate(model.relations)} if bad else {}
     for v in bad:
