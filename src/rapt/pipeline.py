@@ -23,6 +23,7 @@ from rapt.solve.options import SolveOptions
 from rapt.solve.coupled import (NumericAmount, report_amount_conflict, report_numeric_amount, solve_amounts,
                                 substituted, uses_unknown_amounts, with_amounts)
 from rapt.solve.batch_check import batched_violations
+from rapt.solve.blas import single_threaded
 from rapt.solve.task_tolerance import TaskTolerance, accepting_hint, best_fit, report_misfit, task_tolerance
 from rapt.solve.solver import model_scale, report_residue, solve_symbolic, describe_numeric_freedom
 from rapt.results import Checked, Solved
@@ -75,8 +76,13 @@ def _check_source(source: str, filename: str, keep_tree: bool) -> Checked:
 
 
 def solve_model(model: Model, diags: Diagnostics, options: SolveOptions | None = None) -> Solution | None:
-    """From a checked model to every body's pose in every situation, and every robot's joints."""
-    options = options or SolveOptions()
+    """From a checked model to every body's pose in every situation, and every robot's joints
+    (BLAS single-threaded throughout: `rapt.solve.blas`)."""
+    with single_threaded():
+        return _solve_model(model, diags, options or SolveOptions())
+
+
+def _solve_model(model: Model, diags: Diagnostics, options: SolveOptions) -> Solution | None:
     if not model.robots:
         return _solve_bodies(model, diags, options)
     from rapt.robot.stage import explain_option, robot_stage

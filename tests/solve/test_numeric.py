@@ -351,6 +351,30 @@ def test_single_threaded_blas_is_restored_afterwards():
     assert [getter() for _, getter in pools] == before
 
 
+def test_single_threaded_limits_a_pool_loaded_inside_an_outer_block(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The solve holds BLAS at one thread from its start (numpy's library alone is loaded
+    then); the numeric back end's inner block limits scipy's, loaded since, and gives it
+    back; the outer block restores numpy's."""
+    from rapt.solve import blas
+
+    monkeypatch.setattr(blas, "_threadpool_limits", lambda: None)
+    threads = {"numpy": 2, "scipy": 2}
+    loaded = ["numpy"]
+
+    def pool(name: str) -> tuple[object, object]:
+        return (lambda n: threads.__setitem__(name, n)), (lambda: threads[name])
+
+    pools = {name: pool(name) for name in threads}
+    monkeypatch.setattr(blas, "_openblas_pools", lambda: [pools[n] for n in loaded])
+    with blas.single_threaded():
+        assert threads == {"numpy": 1, "scipy": 2}
+        loaded.append("scipy")
+        with blas.single_threaded():
+            assert threads == {"numpy": 1, "scipy": 1}
+        assert threads == {"numpy": 1, "scipy": 2}
+    assert threads == {"numpy": 2, "scipy": 2}
+
+
 def test_explain_of_a_numeric_body_names_the_statements_that_placed_it() -> None:
     path = ROOT / "examples" / "cylinder_on_table.rapt"
     sol = _solve(path, explain="ROLLER").solution
