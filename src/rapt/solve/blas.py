@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import ctypes
 import importlib
+import sys
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager, contextmanager
@@ -29,6 +30,7 @@ Getter = Callable[[], int]
 Limits = Callable[..., AbstractContextManager[object]]
 _lock = threading.Lock()
 _pools: dict[str, tuple[Setter, Getter] | None] | None = None   # by library path
+_modules_seen = -1            # len(sys.modules) when the libraries were last looked for
 _limited: set[int] = set()     # the pools a block now holds at one thread (ids of their setters)
 _limits: Limits | None = None
 _limits_looked_up = False
@@ -48,10 +50,15 @@ def _threadpool_limits() -> Limits | None:
 
 
 def _openblas_pools() -> list[tuple[Setter, Getter]]:
-    """The set/get functions of every OpenBLAS loaded now (each library opened once)."""
-    global _pools
+    """The set/get functions of every OpenBLAS loaded now (each library opened once). The
+    process's map of libraries is read again only when modules were imported since the
+    last reading (a library comes with an import; the reading costs about 1.5 ms)."""
+    global _pools, _modules_seen
     if _pools is None:
         _pools = {}
+    if len(sys.modules) == _modules_seen:
+        return [pool for pool in _pools.values() if pool is not None]
+    _modules_seen = len(sys.modules)
     try:
         import numpy  # noqa: F401  (its library first; scipy's is added once something loads it)
 
