@@ -4,7 +4,11 @@ The roots are placed one at a time, outward from the settled bodies: each new ro
 against the statements that tie it to what is placed (a fit of its own six coordinates,
 then its other starts). When a loop closes that the new root alone cannot satisfy, the
 roots of the loop are fitted together from where they are (warm: the statements among
-them held a moment ago, so only the new loop is off), from the new root's best few poses.
+them held a moment ago, so only the new loop is off), from the new root's best few poses,
+each also with the directions put right first (the orientations alone fitted to the
+statements' direction rows, then the whole; where the plain fit crawls, near a position
+where the loop barely moves, this reaches the closure in one fit where random turns took
+dozens).
 The loop is the new root's block in the graph of what is placed
 (`rapt.solve.numeric.biconnected`): its anchor is held, and what hangs from its roots is
 carried rigidly, so no other statement breaks. Failing that, each root of the block in
@@ -28,6 +32,7 @@ from rapt.solve.options import IterationCaps
 CANDIDATES = 4     # the new root's best poses tried in the joint fit
 TURNS = 6          # other starts per placed root when the joint fit fails (at least)
 MAX_TURNS = 30     # (at most)
+DIRECTIONS_SOLVED = 1e-9   # the direction rows' largest residual (rad) for the whole fit to follow
 
 
 def build_up(group: Group, rng: np.random.Generator, starts: int, caps: IterationCaps) -> list[np.ndarray]:
@@ -109,6 +114,11 @@ def _close_loop(sysm: System, current: list[np.ndarray], placed: set[int], c: in
             best = fj
         if best.ok:
             break
+        fr = _directions_first(joint, trial, caps)
+        if fr is not None and fr.error < best.error:
+            best = fr
+        if best.ok:
+            break
     assert best is not None
     if not best.ok:
         # the roots of the violated statements first, then the others
@@ -137,6 +147,22 @@ def _close_loop(sysm: System, current: list[np.ndarray], placed: set[int], c: in
         for j in b.roots:
             motion[j] = carry
             current[order[j]] = carry @ current[order[j]]
+
+
+def _directions_first(joint: System, trial: list[np.ndarray], caps: IterationCaps) -> Fit | None:
+    """The joint fit from `trial` with every direction put right first, or None where
+    they cannot be from there. A statement's direction rows (those not lengths) read the
+    orientations alone, so they are fitted first over the roots' rotation columns only (a
+    smaller problem, whose minima are the orientations'); the whole is fitted from there,
+    with twice the iterations, as the loop may have far to move."""
+    rows = np.flatnonzero(~joint.length_rows)
+    if not rows.size:
+        return None
+    cols = (6 * np.arange(joint.nroots)[:, None] + np.arange(3, 6)).ravel()
+    turned = levenberg_marquardt(joint, trial, max_iter=caps.body, rows=rows, cols=cols)
+    if turned.error > DIRECTIONS_SOLVED:
+        return None
+    return levenberg_marquardt(joint, turned.roots, max_iter=2 * caps.neighbourhood)
 
 
 def _violated_roots(joint: System, fit: Fit, ids: list[int]) -> set[int]:

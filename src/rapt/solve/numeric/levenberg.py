@@ -10,6 +10,7 @@ crawl along a valley), so a failed start costs little.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -56,12 +57,31 @@ def solve_normal(A: Matrix, g: np.ndarray, lam: float) -> np.ndarray:
     return np.asarray(spsolve(S, -g, permc_spec="MMD_AT_PLUS_A"))
 
 
-def levenberg_marquardt(system: System, roots: Sequence[np.ndarray], max_iter: int = 100) -> Fit:
+def levenberg_marquardt(system: System, roots: Sequence[np.ndarray], max_iter: int = 100,
+                        rows: np.ndarray | None = None, cols: np.ndarray | None = None) -> Fit:
     """Damped Gauss-Newton on SE(3)^n from `roots`, at most `max_iter` iterations.
 
     The system is re-linearised at the current poses every iteration; the returned fit is
-    the last accepted point (never worse than the start)."""
-    roots = list(roots)
+    the last accepted point (never worse than the start). With `rows` and `cols` (index
+    arrays) only those residual rows are fitted, over only those coordinates (the others
+    held): the fit's residual and Jacobian are then of those rows and columns."""
+    problem: _Problem = system if rows is None or cols is None else _Subset(system, rows, cols)
+    return _fit(problem, list(roots), max_iter)
+
+
+class _Problem(Protocol):
+    """What the loop reads of a System (a `_Subset` is one too)."""
+
+    @property
+    def nrows(self) -> int: ...
+    @property
+    def ncols(self) -> int: ...
+    def evaluate(self, roots: Sequence[np.ndarray]) -> tuple[np.ndarray, Matrix]: ...
+    def move(self, roots: Sequence[np.ndarray], dx: np.ndarray) -> list[np.ndarray]: ...
+
+
+def _fit(system: _Problem, roots: list[np.ndarray], max_iter: int) -> Fit:
+    """The loop of `levenberg_marquardt`."""
     r, J = system.evaluate(roots)
     cost = float(r @ r)
     if system.ncols == 0 or system.nrows == 0:
@@ -119,3 +139,22 @@ def levenberg_marquardt(system: System, roots: Sequence[np.ndarray], max_iter: i
             if mu > 1e14:
                 break
     return Fit(roots, r, J, it)
+
+
+class _Subset:
+    """A System's rows and columns: the residual and Jacobian cut to them, a step spread
+    over the columns (zero elsewhere)."""
+
+    def __init__(self, system: System, rows: np.ndarray, cols: np.ndarray) -> None:
+        self.system, self.rows, self.cols = system, rows, cols
+        self.nrows, self.ncols = rows.size, cols.size
+
+    def evaluate(self, roots: Sequence[np.ndarray]) -> tuple[np.ndarray, Matrix]:
+        r, J = self.system.evaluate(roots)
+        cut: Matrix = J[np.ix_(self.rows, self.cols)] if isinstance(J, np.ndarray) else J[self.rows][:, self.cols]
+        return r[self.rows], cut
+
+    def move(self, roots: Sequence[np.ndarray], dx: np.ndarray) -> list[np.ndarray]:
+        step = np.zeros(self.system.ncols)
+        step[self.cols] = dx
+        return self.system.move(roots, step)
