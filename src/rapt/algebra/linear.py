@@ -1,6 +1,6 @@
 """Dense linear algebra shared by the symbolic and the numeric freedom: a null space.
 
-    null_space(M, rtol) -> (ncols, k) orthonormal columns spanning {x : M x = 0}
+    null_space(M, rtol=RANK_RTOL) -> (ncols, k) orthonormal columns spanning {x : M x = 0}
 
 The rank counts singular values above `rtol` times the largest (and at least `rtol`). A
 tall matrix is first reduced to its triangular factor: the same singular values and right
@@ -12,8 +12,10 @@ from typing import cast
 
 import numpy as np
 
+RANK_RTOL = 1e-8   # singular values below this (relative to the largest, at least 1) span the null space
 
-def null_space(M: np.ndarray, rtol: float) -> np.ndarray:
+
+def null_space(M: np.ndarray, rtol: float = RANK_RTOL) -> np.ndarray:
     """Orthonormal basis (columns, shape (ncols, k)) of the null space of the dense M
     (shape (nrows, ncols)), rank by `rtol` (see the module).
 

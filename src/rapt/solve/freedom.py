@@ -22,15 +22,13 @@ import numpy as np
 from rapt.algebra import Coset, compose_cosets
 from rapt.algebra import relations as rel
 from rapt.algebra import transforms as tf
-from rapt.algebra.linear import null_space
+from rapt.algebra.linear import RANK_RTOL, null_space
 from rapt.algebra.tolerance import Tolerance
 from rapt.network.blocks import biconnected_blocks
 from rapt.network.graph import EYE, WORLD, Network
 from rapt.records import record
 from rapt.solve.motions import nearest_axis
 from rapt.solve.placement import Placed
-
-_RANK_RTOL = 1e-8
 
 
 @record(frozen=True, eq=False, slots=True)
@@ -50,7 +48,7 @@ def _orth(rows: np.ndarray, scale: float) -> np.ndarray:
     m = rows.copy()
     m[:, :3] /= scale
     _, s, vt = np.linalg.svd(m, full_matrices=False)
-    k = int(np.sum(s > _RANK_RTOL * max(1.0, s[0] if s.size else 1.0)))
+    k = int(np.sum(s > RANK_RTOL * max(1.0, s[0] if s.size else 1.0)))
     out = vt[:k].copy()
     out[:, :3] *= scale
     return out
@@ -320,7 +318,7 @@ def _by_linearisation(net: Network, placed: Placed, part: set[int], scale: float
             r[:, c0:c0 + B.shape[1]] -= S @ B
         rows.append(r)
     J = np.vstack(rows) if rows else np.zeros((0, ncols))
-    null = null_space(J, _RANK_RTOL)
+    null = null_space(J, RANK_RTOL)
     out: dict[int, Freedom] = {}
     for n in nodes:
         sub = null[col[n]:col[n] + 6, :].T

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from rapt.algebra.linear import null_space
+from rapt.algebra.linear import RANK_RTOL, null_space
 from rapt.solve.numeric.system import Matrix
-from rapt.solve.numeric.tolerances import BLOCK_TOL, RANK_RTOL
+from rapt.solve.numeric.tolerances import BLOCK_TOL
 
 
 def null_basis(J: Matrix) -> np.ndarray:

@@ -12,8 +12,8 @@ from contextvars import ContextVar
 
 ACCEPT_TOL = 1e-10        # a fit is a solution when every scaled residual is below this
 FIXED_TOL = 1e-7          # statements among settled bodies: the symbolic stage's own check
-RANK_RTOL = 1e-8          # singular values below this (relative to the largest) span the null space
 BLOCK_TOL = 1e-6          # a root's share of the null space: singular values above this count
+# (the null space's rank threshold is rapt.algebra.linear.RANK_RTOL, shared with the symbolic freedom)
 SAME_BRANCH = 1e-6        # two solutions closer than this (mm / L, rad) on every instance are one
 DENSE_MAX = 400           # columns up to which the system is dense and its normal equations
 #                           are solved densely; above it, a sparse Jacobian and sparse LU
