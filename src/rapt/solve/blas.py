@@ -29,7 +29,7 @@ Setter = Callable[[int], object]
 Getter = Callable[[], int]
 Limits = Callable[..., AbstractContextManager[object]]
 _lock = threading.Lock()
-_pools: dict[str, tuple[Setter, Getter] | None] | None = None   # by library path
+_pools: dict[str, tuple[Setter, Getter] | None] = {}   # by library path (None: no thread setter in it)
 _modules_seen = -1            # len(sys.modules) when the libraries were last looked for
 _limited: set[int] = set()     # the pools a block now holds at one thread (ids of their setters)
 _limits: Limits | None = None
@@ -53,9 +53,7 @@ def _openblas_pools() -> list[tuple[Setter, Getter]]:
     """The set/get functions of every OpenBLAS loaded now (each library opened once). The
     process's map of libraries is read again only when modules were imported since the
     last reading (a library comes with an import; the reading costs about 1.5 ms)."""
-    global _pools, _modules_seen
-    if _pools is None:
-        _pools = {}
+    global _modules_seen
     if len(sys.modules) == _modules_seen:
         return [pool for pool in _pools.values() if pool is not None]
     _modules_seen = len(sys.modules)
