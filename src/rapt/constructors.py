@@ -2,11 +2,12 @@
 
 The algebra makes a coset, a subgroup or an intersection per step of the reducer's inner
 loop, and the solver a Placement per body instance, where a frozen dataclass's own
-``__init__`` (one ``object.__setattr__`` per field) costs more than the step's arithmetic. The constructors here store the fields directly
-(through the slots' descriptors, or in one update of the instance's ``__dict__``), and are
-generated from ``dataclasses.fields(cls)`` when the module defining the class is imported:
-a field added to the class is a parameter of its fast constructor at once, so no caller
-can leave it unset without a TypeError.
+``__init__`` (one ``object.__setattr__`` per field) costs more than the step's arithmetic.
+The constructors here store the fields directly (through the slots' descriptors, or in
+one update of the instance's ``__dict__``), and are generated from
+``dataclasses.fields(cls)`` when the module defining the class is imported: a field added
+to the class is a parameter of its fast constructor at once, so no caller can leave it
+unset without a TypeError.
 
 They skip ``__init__`` and ``__post_init__``: the caller vouches for the values (a
 representative known to be 4x4, a direction already unit).
